@@ -1,0 +1,81 @@
+// Tangential contact slots. A tangential slot provides
+//   static constexpr bool active
+//   state<T>            per-contact history (zero-initialised; reset when the contact opens)
+//   coefficients<T>, compile(...)
+//   force(normal, vt, normal_response, c, state, dt) -> tangential force on i
+#pragma once
+
+#include <cmath>
+
+#include "../core/vec3.hpp"
+#include "../units/material.hpp"
+#include "geometry.hpp"
+
+namespace wetdem::contact::tangential {
+
+/// Frictionless contacts: no tangential force, no history, no rotation needed.
+struct none {
+    static constexpr bool active = false;
+    template <class T>
+    struct state {};
+    template <class T>
+    struct coefficients {};
+    template <class T, class Normal>
+    static coefficients<T> compile(const pair_elastic&, const interaction&) {
+        return {};
+    }
+};
+
+/// Elastic tangential spring with history, viscous damping and a Coulomb limit:
+///   xi += v_t dt (xi kept in the current tangent plane, its length preserved),
+///   F_t = -k_t xi - gamma_t v_d,  |F_t| <= mu F_n  (on sliding xi = -F_t / k_t: the spring carries the limit),
+/// v_t the mid-step tangential velocity, v_d the one the dashpot sees (see dashpot::).
+/// With the Hertz normal slot k_t = 8 G* a (Mindlin no-slip), with the linear slot k_t = ratio k_n.
+/// gamma_t = gamma_n sqrt(k_t / k_n) (same damping ratio as the normal direction).
+struct coulomb_spring {
+    static constexpr bool active = true;
+    template <class T>
+    struct state {
+        vec3<T> spring = vec3<T>::Zero();
+    };
+    template <class T>
+    struct coefficients {
+        T kt;        ///< k_t / spread
+        T friction;  ///< mu
+    };
+    template <class T, class Normal>
+    static coefficients<T> compile(const pair_elastic& pe, const interaction& p) {
+        return {T(Normal::tangential_stiffness(pe, p)), T(p.friction)};
+    }
+
+    template <class T>
+    WETDEM_ALWAYS_INLINE static vec3<T> force(const vec3<T>& n, const vec3<T>& vt,
+                                              const vec3<T>& vt_d, const normal_response<T>& nr,
+                                              const coefficients<T>& c, state<T>& s,
+                                              T dt) noexcept {
+        vec3<T>& xi = s.spring;
+        // rotate the history into the current tangent plane, keeping its length
+        const T xn = dot(xi, n);
+        if (xn != T(0)) {
+            const T before = norm2(xi);
+            xi -= xn * n;
+            const T after = norm2(xi);
+            if (after > T(0)) xi *= std::sqrt(before / after);
+        }
+        xi += vt * dt;
+        const T kt = c.kt * nr.spread;
+        const T gt = nr.damping * std::sqrt(kt / nr.stiffness);
+        vec3<T> ft = -kt * xi - gt * vt_d;
+        const T limit = c.friction * nr.fn;
+        const T f2 = norm2(ft);
+        if (f2 > limit * limit) {
+            ft *= (f2 > T(0) ? limit / std::sqrt(f2) : T(0));
+            // sliding: the spring holds the Coulomb force alone (a spring that also absorbed the
+            // dashpot would point against the slip once the dashpot exceeds mu F_n)
+            xi = (kt > T(0)) ? vec3<T>(-ft / kt) : vec3<T>(vec3<T>::Zero());
+        }
+        return ft;
+    }
+};
+
+}  // namespace wetdem::contact::tangential

@@ -1,0 +1,93 @@
+// Particle storage as structure of arrays: one contiguous std::vector per field. Vector fields
+// are packed xyz triples (one cache line holds a neighbour's whole position).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "fields.hpp"
+#include "type_list.hpp"
+
+namespace wetdem {
+
+template <class T, class FieldList>
+class particle_store;
+
+template <class T, class... Fields>
+class particle_store<T, meta::type_list<Fields...>> {
+public:
+    using real = T;
+    using fields = meta::type_list<Fields...>;
+
+    template <class F>
+    static constexpr bool has = meta::contains_v<F, fields>;
+
+    template <class F>
+    using value_type = typename F::template type<T>;
+
+    std::size_t size() const noexcept { return n_; }
+    bool empty() const noexcept { return n_ == 0; }
+
+    template <class F>
+    std::vector<value_type<F>>& column() noexcept {
+        static_assert(has<F>, "this scene does not store the requested field");
+        return std::get<meta::index_of<F, Fields...>::value>(cols_);
+    }
+    template <class F>
+    const std::vector<value_type<F>>& column() const noexcept {
+        static_assert(has<F>, "this scene does not store the requested field");
+        return std::get<meta::index_of<F, Fields...>::value>(cols_);
+    }
+    template <class F>
+    value_type<F>* data() noexcept {
+        return column<F>().data();
+    }
+    template <class F>
+    const value_type<F>* data() const noexcept {
+        return column<F>().data();
+    }
+    template <class F>
+    std::span<const value_type<F>> view() const noexcept {
+        return {column<F>().data(), n_};
+    }
+
+    /// Appends one default-initialised particle and returns its index.
+    std::size_t append() {
+        (column<Fields>().emplace_back(zero<Fields>()), ...);
+        return n_++;
+    }
+
+    void reserve(std::size_t n) { (column<Fields>().reserve(n), ...); }
+
+    /// Reorders every column: new[i] = old[order[i]]. order may be shorter than size() (the rest
+    /// is dropped), which is how particles are removed.
+    void gather(const std::vector<std::uint32_t>& order) {
+        (gather_one<Fields>(order), ...);
+        n_ = order.size();
+    }
+
+private:
+    template <class F>
+    static value_type<F> zero() {
+        if constexpr (std::is_arithmetic_v<value_type<F>>)
+            return value_type<F>(0);
+        else
+            return value_type<F>::Zero();
+    }
+    template <class F>
+    void gather_one(const std::vector<std::uint32_t>& order) {
+        auto& c = column<F>();
+        std::vector<value_type<F>> out(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) out[i] = c[order[i]];
+        c.swap(out);
+    }
+
+    std::tuple<std::vector<typename Fields::template type<T>>...> cols_;
+    std::size_t n_ = 0;
+};
+
+}  // namespace wetdem

@@ -1,0 +1,136 @@
+// Linked cells: particles binned on a uniform grid of cell size >= the largest cutoff, pairs
+// searched in the 27 surrounding cells. O(N) per build; rebuilt every step on its own.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "../config.hpp"
+#include "../core/fields.hpp"
+#include "../core/pair_list.hpp"
+#include "../core/type_list.hpp"
+#include "brute_force.hpp"
+
+namespace wetdem::neighbour {
+
+struct linked_cells {
+    using category = neighbour_search_tag;
+    using fields = meta::type_list<>;
+    static constexpr const char* name = "linked_cells";
+
+    double skin() const noexcept { return 0.0; }
+    template <class Store>
+    bool needs_rebuild(const Store&, double) const noexcept {
+        return true;
+    }
+    template <class Store>
+    void mark_built(Store&) noexcept {}
+
+    template <class Store>
+    void build(const Store& s, double extra, pair_topology& out) {
+        bin(s, extra);
+        find_pairs(s, extra, out);
+    }
+
+    /// Bins the particles; afterwards cell_of[i] is the cell of particle i and cell_start /
+    /// sorted list the particles of each cell in ascending index order.
+    template <class Store>
+    void bin(const Store& s, double extra) {
+        using T = typename Store::real;
+        const auto* x = s.template data<field::position>();
+        const auto* r = s.template data<field::radius>();
+        const std::size_t n = s.size();
+        vec3<T> lo = vec3<T>::Constant(std::numeric_limits<T>::max());
+        vec3<T> hi = vec3<T>::Constant(std::numeric_limits<T>::lowest());
+        T rmax = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            lo = lo.cwiseMin(x[i]);
+            hi = hi.cwiseMax(x[i]);
+            rmax = std::max(rmax, r[i]);
+        }
+        if (n == 0) lo = hi = vec3<T>::Zero();
+        double h = 2.0 * double(rmax) + extra;
+        if (!(h > 0)) h = 1.0;
+        // cap the grid at a few cells per particle (a far-flung particle must not explode it)
+        const double cap = std::max<double>(64.0, 4.0 * double(n));
+        for (;;) {
+            for (int d = 0; d < 3; ++d)
+                dims_[d] = std::int64_t(std::floor((double(hi[d]) - double(lo[d])) / h)) + 1;
+            if (double(dims_[0]) * double(dims_[1]) * double(dims_[2]) <= cap) break;
+            h *= 1.25;
+        }
+        for (int d = 0; d < 3; ++d) origin_[d] = double(lo[d]);
+        inv_h_ = 1.0 / h;
+        const std::size_t cells = std::size_t(dims_[0] * dims_[1] * dims_[2]);
+        cell_of.resize(n);
+        cell_start.assign(cells + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto c = cell_index(x[i]);
+            cell_of[i] = std::uint32_t(c);
+            ++cell_start[c + 1];
+        }
+        for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+        sorted.resize(n);
+        fill_.assign(cell_start.begin(), cell_start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) sorted[fill_[cell_of[i]]++] = std::uint32_t(i);
+    }
+
+    template <class Store>
+    void find_pairs(const Store& s, double extra, pair_topology& out) const {
+        using T = typename Store::real;
+        const auto* x = s.template data<field::position>();
+        const auto* r = s.template data<field::radius>();
+        const std::size_t n = s.size();
+        out.clear(n);
+        const T e = T(extra);
+        std::vector<std::uint32_t> buf;
+        for (std::size_t i = 0; i < n; ++i) {
+            buf.clear();
+            const std::int64_t c = cell_of[i];
+            const std::int64_t cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1],
+                               cz = c / (dims_[0] * dims_[1]);
+            const vec3<T> xi = x[i];
+            const T ri = r[i] + e;
+            for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0);
+                 z <= std::min(cz + 1, dims_[2] - 1); ++z)
+                for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0);
+                     y <= std::min(cy + 1, dims_[1] - 1); ++y) {
+                    const std::int64_t row = (z * dims_[1] + y) * dims_[0];
+                    const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0);
+                    const std::int64_t x1 = std::min(cx + 1, dims_[0] - 1);
+                    // cells x0..x1 of this row are contiguous in the sorted list
+                    for (auto k = cell_start[row + x0]; k < cell_start[row + x1 + 1]; ++k) {
+                        const std::uint32_t j = sorted[k];
+                        if (j <= i) continue;
+                        const T cut = ri + r[j];
+                        if ((xi - x[j]).squaredNorm() < cut * cut) buf.push_back(j);
+                    }
+                }
+            std::sort(buf.begin(), buf.end());
+            out.partner.insert(out.partner.end(), buf.begin(), buf.end());
+            out.row[i + 1] = std::uint32_t(out.partner.size());
+        }
+    }
+
+    std::vector<std::uint32_t> cell_of, cell_start, sorted;
+
+private:
+    template <class V>
+    std::size_t cell_index(const V& p) const {
+        std::int64_t idx[3];
+        for (int d = 0; d < 3; ++d) {
+            auto v = std::int64_t((double(p[d]) - origin_[d]) * inv_h_);
+            idx[d] = std::clamp<std::int64_t>(v, 0, dims_[d] - 1);
+        }
+        return std::size_t((idx[2] * dims_[1] + idx[1]) * dims_[0] + idx[0]);
+    }
+
+    std::int64_t dims_[3]{1, 1, 1};
+    double origin_[3]{0, 0, 0};
+    double inv_h_ = 1.0;
+    std::vector<std::uint32_t> fill_;
+};
+
+}  // namespace wetdem::neighbour

@@ -1,0 +1,58 @@
+find_package(doctest REQUIRED)
+include(${doctest_DIR}/doctest.cmake)
+
+# A few focused translation units; each doctest case becomes a CTest test.
+function(wetdem_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE wetdem::wetdem wetdem_dev doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # one thread per test process unless a test asks for more (ctest runs tests side by side)
+  doctest_discover_tests(${name} TEST_PREFIX "${name}: "
+    PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+endfunction()
+
+wetdem_test(test_contact test_main.cpp test_contact.cpp)
+wetdem_test(test_engine test_main.cpp test_engine.cpp)
+
+# ---- compile-fail tests: the same source must build without SHOULD_FAIL and not build with it
+file(GLOB WETDEM_FAILTESTS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(src ${WETDEM_FAILTESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  foreach(mode ok fail)
+    add_library(failtest_${stem}_${mode} OBJECT EXCLUDE_FROM_ALL ${src})
+    target_link_libraries(failtest_${stem}_${mode} PRIVATE wetdem::wetdem)
+    if(mode STREQUAL fail)
+      target_compile_definitions(failtest_${stem}_${mode} PRIVATE SHOULD_FAIL)
+    endif()
+    add_test(NAME "compile_fail: ${stem} (${mode})"
+      COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target failtest_${stem}_${mode} --config $<CONFIG>)
+    if(mode STREQUAL fail)
+      set_tests_properties("compile_fail: ${stem} (${mode})" PROPERTIES WILL_FAIL TRUE)
+    endif()
+  endforeach()
+endforeach()
+
+# ---- consumers: an installed package (find_package) and add_subdirectory
+add_test(NAME "package: install"
+  COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix ${CMAKE_BINARY_DIR}/test-install)
+add_test(NAME "package: find_package consumer"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DBINARY=${CMAKE_BINARY_DIR}/consumer-find -DPREFIX=${CMAKE_BINARY_DIR}/test-install
+    -DMODE=find_package -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties("package: find_package consumer" PROPERTIES DEPENDS "package: install")
+add_test(NAME "package: add_subdirectory consumer"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DBINARY=${CMAKE_BINARY_DIR}/consumer-sub -DWETDEM_SOURCE=${PROJECT_SOURCE_DIR}
+    -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+# ---- examples as tools: CLI contracts and the VTU output read back by an independent reader
+if(WETDEM_BUILD_EXAMPLES)
+  find_program(WETDEM_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  add_test(NAME "cli: impact JSON and analytic Hertz"
+    COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_impact.py $<TARGET_FILE:impact>)
+  add_test(NAME "io: VTU read back with meshio"
+    COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_vtu.py $<TARGET_FILE:drum>
+      ${CMAKE_BINARY_DIR}/vtu-check)
+endif()

@@ -1,0 +1,13 @@
+# A downstream project: includes wetdem as a package or as a subdirectory and runs a scene.
+cmake_minimum_required(VERSION 3.21)
+project(wetdem_consumer LANGUAGES CXX)
+if(WETDEM_SOURCE)
+  set(WETDEM_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(WETDEM_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  set(WETDEM_BUILD_EXAMPLES OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${WETDEM_SOURCE} wetdem)
+else()
+  find_package(wetdem 0.1 REQUIRED)
+endif()
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE wetdem::wetdem)

@@ -1,0 +1,385 @@
+// The engine: neighbour searches agree, energy is conserved, wall forces and torques balance the
+// particles' momentum, bad input is rejected with messages that name the parameter.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+#include <wetdem/wetdem.hpp>
+
+using namespace wetdem;
+namespace u = wetdem::units;
+
+namespace {
+const material glass{2500.0 * u::kilograms_per_cubic_metre, 1.0e7 * u::pascals, 0.3, "glass"};
+
+/// Random polydisperse packing in a box: radii in [rmin, rmax] placed without overlap, then every
+/// radius inflated by `inflate` (relative) so that near neighbours touch.
+template <class Scene>
+void random_packing(Scene& s, material_id m, std::size_t n, double box, double rmin, double rmax, unsigned seed,
+                    double inflate = 0.03) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> ur(rmin, rmax), ux(rmax * (1 + inflate), box - rmax * (1 + inflate));
+    std::vector<std::pair<Eigen::Vector3d, double>> placed;
+    std::size_t tries = 0;
+    while (placed.size() < n && ++tries < 1000 * n) {
+        const Eigen::Vector3d x(ux(rng), ux(rng), ux(rng));
+        const double r = ur(rng);
+        bool ok = true;
+        for (const auto& [y, q] : placed)
+            if ((x - y).norm() < r + q) {
+                ok = false;
+                break;
+            }
+        if (!ok) continue;
+        placed.push_back({x, r});
+        s.add_particle({u::xyz(x[0], x[1], x[2]) * u::metres, r * (1 + inflate) * u::metres, m});
+    }
+    s.set_max_initial_overlap(inflate * (1 + rmax / rmin));  // the largest overlap inflation makes
+}
+
+template <class Scene>
+std::set<std::pair<std::uint64_t, std::uint64_t>> touching_pairs(const Scene& s) {
+    std::set<std::pair<std::uint64_t, std::uint64_t>> out;
+    const auto& p = s.particles();
+    const auto& x = p.template column<field::position>();
+    const auto& r = p.template column<field::radius>();
+    const auto& id = p.template column<field::id>();
+    const auto& t = s.pairs().topo;
+    for (std::size_t i = 0; i + 1 < t.row.size(); ++i)
+        for (auto k = t.row[i]; k < t.row[i + 1]; ++k) {
+            const auto j = t.partner[k];
+            if ((x[i] - x[j]).norm() < r[i] + r[j]) out.insert({std::min(id[i], id[j]), std::max(id[i], id[j])});
+        }
+    return out;
+}
+
+template <class Search>
+std::set<std::pair<std::uint64_t, std::uint64_t>> contacts_with(unsigned seed, std::size_t n) {
+    scene<contact::hertz, Search> s;
+    const auto m = s.add_material(glass);
+    s.set_default_interaction({.restitution = 0.5});
+    random_packing(s, m, n, 0.025, 0.5e-3, 2.0e-3, seed, 0.05);
+    s.set_time_step(1e-6 * u::seconds);
+    s.prepare();
+    return touching_pairs(s);
+}
+
+/// The brute-force set of touching pairs, computed here without any library search.
+template <class Scene>
+std::set<std::pair<std::uint64_t, std::uint64_t>> reference_pairs(const Scene& s) {
+    std::set<std::pair<std::uint64_t, std::uint64_t>> out;
+    const auto& p = s.particles();
+    const auto& x = p.template column<field::position>();
+    const auto& r = p.template column<field::radius>();
+    const auto& id = p.template column<field::id>();
+    for (std::size_t i = 0; i < p.size(); ++i)
+        for (std::size_t j = i + 1; j < p.size(); ++j)
+            if ((x[i] - x[j]).norm() < r[i] + r[j]) out.insert({std::min(id[i], id[j]), std::max(id[i], id[j])});
+    return out;
+}
+}  // namespace
+
+TEST_CASE("neighbour searches: brute force, linked cells and Verlet list give the same contacts") {
+    const std::size_t n_contacts_min = 400;
+    for (unsigned seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        const auto a = contacts_with<neighbour::brute_force>(seed, 1500);
+        const auto b = contacts_with<neighbour::linked_cells>(seed, 1500);
+        const auto c = contacts_with<neighbour::verlet_list<>>(seed, 1500);
+        MESSAGE(a.size() << " contacts");
+        CHECK(a.size() > n_contacts_min);  // a real test: many contacts
+        CHECK(a == b);
+        CHECK(a == c);
+    }
+}
+
+TEST_CASE("Verlet list keeps every contact while particles move, and rebuilds only on displacement") {
+    scene<contact::hertz_mindlin<>, neighbour::verlet_list<>> s;
+    const auto m = s.add_material(glass);
+    s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
+    random_packing(s, m, 800, 0.025, 0.5e-3, 1.5e-3, 9, 0.0);
+    // random velocities: the packing stirs itself
+    std::mt19937 rng(4);
+    std::normal_distribution<double> nv(0.0, 0.2);
+    for (auto& v : s.particles().column<field::velocity>()) v = Eigen::Vector3d(nv(rng), nv(rng), nv(rng));
+    s.set_time_step(5e-6 * u::seconds);
+    s.neighbour_search().set_skin(0.2e-3 * u::metres);
+    s.prepare();
+    for (int k = 0; k < 20; ++k) {
+        s.run(50);
+        CHECK(touching_pairs(s) == reference_pairs(s));
+    }
+    CHECK(s.rebuilds() > 1);
+    CHECK(s.rebuilds() < 1000 / 2);
+}
+
+TEST_CASE("energy: an elastic frictionless box conserves total energy to 1e-4 over 1e5 velocity-Verlet steps") {
+    scene<contact::model<contact::normal::hertz, contact::tangential::none, contact::rolling::none,
+                         contact::dashpot::as_integrated>,
+          integrate::velocity_verlet<>, neighbour::verlet_list<>>
+        s;
+    const auto m = s.add_material(glass);
+    s.set_default_interaction({.restitution = 1.0, .friction = 0.0});
+    const double box = 0.02;
+    random_packing(s, m, 300, box, 0.6e-3, 1.2e-3, 5, 0.0);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> nv(0.0, 0.3);
+    for (auto& v : s.particles().column<field::velocity>()) v = Eigen::Vector3d(nv(rng), nv(rng), nv(rng));
+    for (int d = 0; d < 3; ++d) {
+        u::xyz n(d == 0, d == 1, d == 2), lo(0, 0, 0), hi(0, 0, 0);
+        (&hi.x)[d] = box;
+        s.add_wall(geometry::plane{lo * u::metres, n}, m);
+        s.add_wall(geometry::plane{hi * u::metres, u::xyz(-n.x, -n.y, -n.z)}, m);
+    }
+    s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+    // 5 % of the Rayleigh step of the smallest sphere (docs/validation.md gives the drift at others)
+    s.set_time_step(0.05 * s.critical_time_step());
+    s.prepare();
+    auto total = [&] {
+        return (s.kinetic_energy() + s.potential_energy() + s.elastic_energy()).value();
+    };
+    const double e0 = total();
+    double worst = 0;
+    for (int k = 0; k < 100; ++k) {
+        s.run(1000);
+        worst = std::max(worst, std::abs(total() - e0) / std::abs(s.kinetic_energy().value()));
+    }
+    CHECK(s.steps() == 100000);
+    CHECK(s.contact_count() > 0);
+    CHECK(std::abs(total() - e0) / std::abs(e0) < 1e-4);
+    MESSAGE("max relative energy drift over 1e5 steps: " << worst);
+}
+
+TEST_CASE("walls: a resting sphere loads a plane with its weight; torque balance of a turning drum") {
+    SUBCASE("weight on a plane") {
+        scene<contact::hertz_mindlin<>> s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.2, .friction = 0.5});
+        const auto floor = s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
+        s.add_particle({u::xyz(0.01, 0.02, 1.01e-3) * u::metres, 1e-3 * u::metres, m});
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_time_step(5e-6 * u::seconds);
+        s.run(100000);
+        const double w = 2500 * 4.0 / 3.0 * M_PI * 1e-9 * 9.81;
+        CHECK(s.wall_force(floor).z().value() == doctest::Approx(-w).epsilon(1e-6));
+        // torque about the origin of the load at (0.01, 0.02): r x F
+        CHECK(s.wall_torque(floor).x().value() == doctest::Approx(-0.02 * w).epsilon(1e-5));
+        CHECK(s.wall_torque(floor).y().value() == doctest::Approx(0.01 * w).epsilon(1e-5));
+    }
+    SUBCASE("angular momentum balance in a rotating drum") {
+        // d L_y / dt of the particles about the drum axis = torque of gravity + torque of the walls
+        // on the particles (= - the torque the particles exert on the walls).
+        using S = scene<contact::hertz_mindlin<>, neighbour::verlet_list<>>;
+        S s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
+        geometry::rigid_motion spin;
+        spin.angular_velocity = u::xyz(0, 2.0, 0) * u::radians_per_second;
+        std::vector<wall_id> walls;
+        walls.push_back(s.add_wall(geometry::cylinder{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 1, 0), 0.02 * u::metres,
+                                                      geometry::cylinder::side::inside},
+                                   m, spin));
+        walls.push_back(s.add_wall(geometry::plane{u::xyz(0, -0.005, 0) * u::metres, u::xyz(0, 1, 0)}, m, spin));
+        walls.push_back(s.add_wall(geometry::plane{u::xyz(0, 0.005, 0) * u::metres, u::xyz(0, -1, 0)}, m, spin));
+        for (double x = -0.015; x < 0.015; x += 0.0025)
+            for (double z = -0.017; z < 0.0; z += 0.0025)
+                for (double y = -0.003; y <= 0.003; y += 0.0025)
+                    if (x * x + z * z < 0.017 * 0.017) s.add_particle({u::xyz(x, y, z) * u::metres, 1e-3 * u::metres, m});
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_time_step(5e-6 * u::seconds);
+        s.run(20000);  // let the bed pick up the rotation
+        auto ly = [&] {
+            const auto& p = s.particles();
+            double l = 0;
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                const Eigen::Vector3d x = p.column<field::position>()[i], v = p.column<field::velocity>()[i];
+                l += p.column<field::mass>()[i] * x.cross(v)[1] +
+                     p.column<field::angular_velocity>()[i][1] / p.column<field::inv_inertia>()[i];
+            }
+            return l;
+        };
+        auto rate = [&] {
+            const auto& p = s.particles();
+            double t = 0;
+            for (std::size_t i = 0; i < p.size(); ++i)
+                t += p.column<field::mass>()[i] * p.column<field::position>()[i].cross(Eigen::Vector3d(0, 0, -9.81))[1];
+            for (auto w : walls) t -= s.wall_torque(w).y().value();
+            return t;
+        };
+        const double l0 = ly();
+        double integral = 0, r0 = rate();
+        const int n = 4000;
+        double scale = 0;
+        for (int k = 0; k < n; ++k) {
+            s.step();
+            const double r1 = rate();
+            integral += 0.5 * (r0 + r1) * s.time_step();
+            scale += std::abs(r1) * s.time_step();
+            r0 = r1;
+        }
+        CHECK(scale > 0);
+        CHECK(std::abs((ly() - l0) - integral) < 2e-3 * scale);
+        // and the drive does positive work against the bed
+        double power = 0;
+        for (auto w : walls) power += s.wall_power(w).value();
+        CHECK(power > 0);
+    }
+}
+
+TEST_CASE("threads: the threaded pair loop gives the serial result to round-off") {
+    auto final_state = [](int threads) {
+        scene<contact::hertz_mindlin<>, neighbour::verlet_list<>> s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
+        random_packing(s, m, 600, 0.02, 0.5e-3, 1.0e-3, 21, 0.0);
+        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_time_step(5e-6 * u::seconds);
+        set_threads(threads);
+        const std::size_t keep = parallel_min_particles;
+        parallel_min_particles = 0;  // thread even this small scene
+        s.run(2000);
+        parallel_min_particles = keep;
+        set_threads(1);
+        return s.particles().column<field::position>();
+    };
+    const auto a = final_state(1);
+    const auto b = final_state(2);
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+    MESSAGE("largest position difference 1 vs 2 threads: " << worst << " m");
+    CHECK(worst < 1e-9);
+}
+
+namespace {
+template <class F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
+bool mentions(const std::string& msg, std::initializer_list<const char*> words) {
+    for (const char* w : words)
+        if (msg.find(w) == std::string::npos) return false;
+    return true;
+}
+}  // namespace
+
+TEST_CASE("bad input: each rejected value is named with its accepted range") {
+    using S = scene<contact::hertz_mindlin<>>;
+    S s;
+    const auto m = s.add_material(glass);
+    CHECK(mentions(error_of([&] { s.add_particle({u::xyz(0, 0, 0) * u::metres, -1e-3 * u::metres, m}); }),
+                   {"radius", "-0.001", "(0, inf)"}));
+    CHECK(mentions(error_of([&] { s.add_particle({u::xyz(0, 0, 0) * u::metres, 0.0 * u::metres, m}); }),
+                   {"radius", "= 0"}));
+    CHECK(mentions(error_of([&] { s.add_material({0.0 * u::kilograms_per_cubic_metre, 1e7 * u::pascals, 0.3}); }),
+                   {"density", "= 0"}));
+    CHECK(mentions(error_of([&] { s.add_material({1000.0 * u::kilograms_per_cubic_metre, -1.0 * u::pascals, 0.3}); }),
+                   {"youngs_modulus", "-1"}));
+    CHECK(mentions(error_of([&] { s.add_material({1000.0 * u::kilograms_per_cubic_metre, 1e7 * u::pascals, 0.5}); }),
+                   {"poisson_ratio", "0.5", "(-1, 0.5)"}));
+    CHECK(mentions(error_of([&] { s.add_material({1000.0 * u::kilograms_per_cubic_metre, 1e7 * u::pascals, -1.2}); }),
+                   {"poisson_ratio", "-1.2"}));
+    CHECK(mentions(error_of([&] { s.set_default_interaction({.restitution = 1.5}); }), {"restitution", "1.5", "(0, 1]"}));
+    CHECK(mentions(error_of([&] { s.set_default_interaction({.restitution = 0.0}); }), {"restitution", "= 0"}));
+    CHECK(mentions(error_of([&] { s.set_default_interaction({.restitution = 0.5, .friction = -0.1}); }),
+                   {"friction", "-0.1", "[0, inf)"}));
+    CHECK(mentions(error_of([&] { s.set_time_step(0.0 * u::seconds); }), {"time_step", "= 0"}));
+    CHECK(mentions(error_of([&] { s.set_time_step(-1e-6 * u::seconds); }), {"time_step", "-1e-06"}));
+    CHECK(mentions(error_of([&] { s.add_particle({u::xyz(std::nan(""), 0, 0) * u::metres, 1e-3 * u::metres, m}); }),
+                   {"position", "nan"}));
+    CHECK(mentions(error_of([&] { s.add_particle({u::xyz(0, 0, 0) * u::metres, 1e-3 * u::metres, material_id{7}}); }),
+                   {"material", "7"}));
+    CHECK(mentions(error_of([&] {
+                       s.add_wall(geometry::cylinder{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 0), 0.1 * u::metres}, m);
+                   }),
+                   {"cylinder.axis"}));
+
+    SUBCASE("a time step above the stability limit, unless explicitly allowed") {
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
+        s.add_particle({u::xyz(0, 0, 0) * u::metres, 1e-3 * u::metres, m});
+        s.set_time_step(1e-3 * u::seconds);
+        CHECK(mentions(error_of([&] { s.step(); }), {"time_step", "0.001", "stability limit", "hertz", "glass"}));
+        s.set_time_step(1e-3 * u::seconds, time_step_check::allow_unstable);
+        CHECK(error_of([&] { s.step(); }).empty());
+        // the limit itself is the Rayleigh step pi R sqrt(rho/G) / (0.1631 nu + 0.8766)
+        const double g = 1e7 / 2.6;
+        CHECK(s.critical_time_step().value() ==
+              doctest::Approx(M_PI * 1e-3 * std::sqrt(2500 / g) / (0.1631 * 0.3 + 0.8766)).epsilon(1e-12));
+    }
+    SUBCASE("missing interaction names both materials") {
+        const auto steel = s.add_material({7800.0 * u::kilograms_per_cubic_metre, 2e11 * u::pascals, 0.3, "steel"});
+        s.set_interaction(m, m, {.restitution = 0.5});
+        s.add_particle({u::xyz(0, 0, 0) * u::metres, 1e-3 * u::metres, m});
+        s.add_wall(geometry::plane{u::xyz(0, 0, -0.1) * u::metres, u::xyz(0, 0, 1)}, steel);
+        s.set_time_step(1e-6 * u::seconds);
+        CHECK(mentions(error_of([&] { s.step(); }), {"glass", "steel", "set_interaction"}));
+    }
+    SUBCASE("linear law without a spring constant") {
+        scene<contact::linear_spring_dashpot<>> l;
+        const auto q = l.add_material(glass);
+        l.set_default_interaction({.restitution = 0.5});
+        l.add_particle({u::xyz(0, 0, 0) * u::metres, 1e-3 * u::metres, q});
+        l.set_time_step(1e-6 * u::seconds);
+        CHECK(mentions(error_of([&] { l.step(); }), {"normal_stiffness"}));
+    }
+}
+
+TEST_CASE("bad state: particles behind a wall, deep initial overlaps, NaN during a run") {
+    using S = scene<contact::hertz_mindlin<>>;
+    SUBCASE("behind a wall") {
+        S s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5});
+        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m, {}, "floor");
+        s.add_particle({u::xyz(0, 0, 0.01) * u::metres, 1e-3 * u::metres, m});
+        s.add_particle({u::xyz(0, 0, -0.01) * u::metres, 1e-3 * u::metres, m});
+        s.set_time_step(1e-6 * u::seconds);
+        CHECK(mentions(error_of([&] { s.step(); }), {"particle id 1", "floor", "-0.01"}));
+    }
+    SUBCASE("overlap beyond the threshold") {
+        S s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5});
+        s.add_particle({u::xyz(0, 0, 0) * u::metres, 1e-3 * u::metres, m});
+        s.add_particle({u::xyz(0, 0, 1.8e-3) * u::metres, 1e-3 * u::metres, m});
+        s.set_time_step(1e-6 * u::seconds);
+        CHECK(mentions(error_of([&] { s.step(); }), {"id 0", "id 1", "overlap", "0.2"}));
+        s.set_max_initial_overlap(0.25);
+        CHECK(error_of([&] { s.step(); }).empty());
+    }
+    SUBCASE("NaN in the state during a run names the particle and the step") {
+        S s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5});
+        s.add_particle({u::xyz(0, 0, 0) * u::metres, 1e-3 * u::metres, m});
+        s.add_particle({u::xyz(0.01, 0, 0) * u::metres, 1e-3 * u::metres, m});
+        s.set_time_step(1e-6 * u::seconds);
+        s.run(10);
+        s.particles().column<field::velocity>()[1][2] = std::nan("");
+        CHECK(mentions(error_of([&] { s.run(10); }), {"non-finite", "particle id 1", "step 1"}));
+    }
+}
+
+TEST_CASE("a dry scene stores only the columns its policies need") {
+    using frictionless = scene<contact::hertz, neighbour::linked_cells>;
+    using frictional = scene<contact::hertz_mindlin<>, neighbour::verlet_list<>>;
+    static_assert(!frictionless::rotating);
+    static_assert(!frictionless::store_type::has<field::angular_velocity>);
+    static_assert(!frictionless::store_type::has<field::reference_position>);
+    static_assert(frictional::rotating);
+    static_assert(frictional::store_type::has<field::torque>);
+    static_assert(frictional::store_type::has<field::reference_position>);
+    using translating = scene<contact::hertz_mindlin<>, integrate::velocity_verlet<integrate::dof::translating>>;
+    static_assert(!translating::rotating);
+    CHECK(frictional::fields::size == frictionless::fields::size + 4);
+}
