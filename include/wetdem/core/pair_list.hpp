@@ -39,10 +39,12 @@ public:
 
     std::size_t size() const noexcept { return topo.size(); }
 
-    /// Replace the topology by a freshly built one and carry histories over by (i, j).
-    void adopt(pair_topology&& fresh) {
+    /// Replace the topology by a freshly built one and carry histories over by (i, j); `fresh`
+    /// gets the old topology back (its buffers are reused by the next build).
+    void adopt(pair_topology& fresh) {
         if constexpr (Stored) {
-            std::vector<State> next(fresh.size());
+            std::vector<State>& next = spare_;
+            next.assign(fresh.size(), State{});
             const std::size_t n = std::min(fresh.rows(), topo.rows());
             for (std::size_t i = 0; i < n; ++i) {
                 std::uint32_t a = topo.row[i], ae = topo.row[i + 1];
@@ -56,7 +58,7 @@ public:
             }
             state.swap(next);
         }
-        topo = std::move(fresh);
+        std::swap(topo, fresh);
         trow.clear();
         tentry.clear();
     }
@@ -111,6 +113,9 @@ public:
         for (std::size_t i = 0; i < topo.rows(); ++i)
             for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k) tentry[fill[topo.partner[k]]++] = k;
     }
+
+private:
+    std::vector<State> spare_;
 };
 
 }  // namespace wetdem

@@ -24,6 +24,7 @@
 #include "error.hpp"
 #include "fields.hpp"
 #include "pair_list.hpp"
+#include "parallel.hpp"
 #include "particle_store.hpp"
 #include "policies.hpp"
 
@@ -562,9 +563,8 @@ private:
     }
 
     void rebuild_neighbours() {
-        pair_topology fresh;
-        search_.build(store_, law::interaction_range, fresh);
-        pairs_.adopt(std::move(fresh));
+        search_.build(store_, law::interaction_range, fresh_);
+        pairs_.adopt(fresh_);
         search_.mark_built(store_);
         ++rebuilds_;
     }
@@ -575,14 +575,12 @@ private:
         auto* f = store_.template data<field::force>();
         const auto* m = store_.template data<field::mass>();
         const vec3<real> g = gravity_.cast<real>();
-        WETDEM_OMP(parallel for schedule(static) if (n >= parallel_min_particles))
-        for (std::size_t i = 0; i < n; ++i) f[i] = m[i] * g;
+        parallel_for(n, [=](std::size_t i) { f[i] = m[i] * g; });
         if constexpr (rotating) {
             auto* tq = store_.template data<field::torque>();
-            WETDEM_OMP(parallel for schedule(static) if (n >= parallel_min_particles))
-            for (std::size_t i = 0; i < n; ++i) tq[i].setZero();
+            parallel_for(n, [=](std::size_t i) { tq[i].setZero(); });
         }
-        if (max_threads() > 1 && n >= parallel_min_particles) pair_forces_threaded();
+        if (use_threads(n)) pair_forces_threaded();
         else pair_forces_serial();
         wall_forces(planes_, t);
         wall_forces(cylinders_, t);
@@ -606,14 +604,15 @@ private:
         const vec3<real> d = x[i] - x[j];
         const real rs = r[i] + r[j];
         const real d2 = d.squaredNorm();
-        if (d2 >= rs * rs) {
+        // the overlap itself decides: in float, sqrt(d2) may round above rs although d2 < rs^2
+        const real dist = d2 < rs * rs ? std::sqrt(d2) : rs;
+        if (!(dist < rs)) {
             if constexpr (has_history)
                 if (pairs_.state[k].active != real(0)) pairs_.state[k] = state_type{};
             e.touching = false;
             return e;
         }
         e.touching = true;
-        const real dist = std::sqrt(d2);
         contact::pair_kinematics<real> kin;
         kin.normal = d / dist;
         kin.overlap = rs - dist;
@@ -725,10 +724,12 @@ private:
             const vec3<real> wv = w.motion.v.template cast<real>();
             const vec3<real> ww = w.motion.w.template cast<real>();
             const vec3<real> wc = w.motion.centre(t).template cast<real>();
-            const int nt = n >= parallel_min_particles ? max_threads() : 1;
-            std::vector<Eigen::Vector3d> fsum(std::size_t(nt), Eigen::Vector3d::Zero()), tsum = fsum;
-            WETDEM_OMP(parallel if (nt > 1))
-            {
+            const int nt = use_threads(n) ? max_threads() : 1;
+            auto& fsum = wall_fsum_;
+            auto& tsum = wall_tsum_;
+            fsum.assign(std::size_t(nt), Eigen::Vector3d::Zero());
+            tsum.assign(std::size_t(nt), Eigen::Vector3d::Zero());
+            auto body = [&]() {
                 const std::size_t tid = std::size_t(thread_id());
                 Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
                 WETDEM_OMP(for schedule(static))
@@ -773,6 +774,12 @@ private:
                 }
                 fsum[tid] = fw;
                 tsum[tid] = tw;
+            };
+            if (nt > 1) {
+                WETDEM_OMP(parallel)
+                body();
+            } else {
+                body();
             }
             w.force.setZero();
             w.torque.setZero();
@@ -794,6 +801,8 @@ private:
     std::vector<wall<geometry::cylinder_si>> cylinders_;
     std::vector<wall_ref> walls_;
     pair_list<state_type, has_history> pairs_;
+    pair_topology fresh_;
+    std::vector<Eigen::Vector3d> wall_fsum_, wall_tsum_;
     std::vector<detail::force_record<real, state_type>> records_;
     search_type search_{};
     Eigen::Vector3d gravity_{Eigen::Vector3d::Zero()};

@@ -9,6 +9,7 @@
 
 #include "../config.hpp"
 #include "../core/fields.hpp"
+#include "../core/parallel.hpp"
 
 namespace wetdem {
 struct integrator_tag {};
@@ -33,14 +34,12 @@ void kick(Store& s, T h) {
     const auto* f = s.template data<field::force>();
     const auto* im = s.template data<field::inv_mass>();
     const std::size_t n = s.size();
-    WETDEM_OMP(parallel for schedule(static) if (n >= parallel_min_particles))
-    for (std::size_t i = 0; i < n; ++i) v[i] += (h * im[i]) * f[i];
+    parallel_for(n, [=](std::size_t i) { v[i] += (h * im[i]) * f[i]; });
     if constexpr (Store::template has<field::angular_velocity>) {
         auto* w = s.template data<field::angular_velocity>();
         const auto* t = s.template data<field::torque>();
         const auto* ii = s.template data<field::inv_inertia>();
-        WETDEM_OMP(parallel for schedule(static) if (n >= parallel_min_particles))
-        for (std::size_t i = 0; i < n; ++i) w[i] += (h * ii[i]) * t[i];
+        parallel_for(n, [=](std::size_t i) { w[i] += (h * ii[i]) * t[i]; });
     }
 }
 template <class Store, class T>
@@ -48,8 +47,7 @@ void drift(Store& s, T h) {
     auto* x = s.template data<field::position>();
     const auto* v = s.template data<field::velocity>();
     const std::size_t n = s.size();
-    WETDEM_OMP(parallel for schedule(static) if (n >= parallel_min_particles))
-    for (std::size_t i = 0; i < n; ++i) x[i] += h * v[i];
+    parallel_for(n, [=](std::size_t i) { x[i] += h * v[i]; });
 }
 }  // namespace detail
 

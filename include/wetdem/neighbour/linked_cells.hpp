@@ -78,14 +78,14 @@ struct linked_cells {
     }
 
     template <class Store>
-    void find_pairs(const Store& s, double extra, pair_topology& out) const {
+    void find_pairs(const Store& s, double extra, pair_topology& out) {
         using T = typename Store::real;
         const auto* x = s.template data<field::position>();
         const auto* r = s.template data<field::radius>();
         const std::size_t n = s.size();
         out.clear(n);
         const T e = T(extra);
-        std::vector<std::uint32_t> buf;
+        auto& buf = buf_;
         for (std::size_t i = 0; i < n; ++i) {
             buf.clear();
             const std::int64_t c = cell_of[i];
@@ -130,7 +130,7 @@ private:
     std::int64_t dims_[3]{1, 1, 1};
     double origin_[3]{0, 0, 0};
     double inv_h_ = 1.0;
-    std::vector<std::uint32_t> fill_;
+    std::vector<std::uint32_t> fill_, buf_;
 };
 
 }  // namespace wetdem::neighbour

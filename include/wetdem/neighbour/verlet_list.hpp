@@ -8,6 +8,7 @@
 
 #include "../core/error.hpp"
 #include "../core/fields.hpp"
+#include "../core/parallel.hpp"
 #include "../core/pair_list.hpp"
 #include "../units/quantities.hpp"
 #include "linked_cells.hpp"
@@ -42,13 +43,7 @@ struct verlet_list {
         const double half = 0.5 * (skin() - growth);
         if (!(half > 0)) return true;
         const T lim = T(half * half);
-        T worst = 0;
-        WETDEM_OMP(parallel for reduction(max : worst) schedule(static) if (n >= parallel_min_particles))
-        for (std::size_t i = 0; i < n; ++i) {
-            const T d2 = (x[i] - x0[i]).squaredNorm();
-            worst = (d2 > worst || d2 != d2) ? (d2 != d2 ? std::numeric_limits<T>::max() : d2)
-                                             : worst;
-        }
+        const T worst = parallel_max<T>(n, [=](std::size_t i) { return (x[i] - x0[i]).squaredNorm(); });
         return !(worst <= lim);
     }
 
