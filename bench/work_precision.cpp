@@ -36,6 +36,7 @@ row measure(double n, const std::vector<double>& phases) {
     const auto a = analysis::hertz_elastic_impact(p.m_eff, p.r_eff, p.e_star, s.vn);
     row r{};
     s.dt = a.duration / n;
+    (void)analysis::run_impact<HM, Real, Integ>(s);  // warm-up: first-touch page faults, caches
     const auto t0 = std::chrono::steady_clock::now();
     const auto el = analysis::run_impact<HM, Real, Integ>(s);
     r.us_per_impact = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();

@@ -14,6 +14,11 @@ endfunction()
 wetdem_test(test_contact test_main.cpp test_contact.cpp)
 wetdem_test(test_engine test_main.cpp test_engine.cpp)
 
+# ---- the README's example, verbatim
+add_executable(readme_example readme_example.cpp)
+target_link_libraries(readme_example PRIVATE wetdem::wetdem wetdem_dev)
+add_test(NAME "readme: example runs" COMMAND readme_example)
+
 # ---- compile-fail tests: the same source must build without SHOULD_FAIL and not build with it
 file(GLOB WETDEM_FAILTESTS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
 foreach(src ${WETDEM_FAILTESTS})

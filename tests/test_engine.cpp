@@ -231,6 +231,44 @@ TEST_CASE("walls: a resting sphere loads a plane with its weight; torque balance
     }
 }
 
+TEST_CASE("walls: a sphere on top of a shaft (outer cylinder); a moving plane throws a sphere at 2 v") {
+    SUBCASE("outer cylinder carries the weight and the torque of an off-centre load") {
+        scene<contact::hertz_mindlin<>> s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.2, .friction = 0.8});
+        const auto shaft = s.add_wall(geometry::cylinder{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 1, 0), 0.01 * u::metres,
+                                                         geometry::cylinder::side::outside},
+                                      m);
+        s.add_particle({u::xyz(0, 0.003, 0.01101) * u::metres, 1e-3 * u::metres, m});
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_time_step(5e-6 * u::seconds);
+        s.run(60000);
+        const double w = 2500 * 4.0 / 3.0 * M_PI * 1e-9 * 9.81;
+        CHECK(s.wall_force(shaft).z().value() == doctest::Approx(-w).epsilon(1e-6));
+        CHECK(std::abs(s.wall_force(shaft).x().value()) < 1e-9 * w);
+        // load at y = 3 mm on the top line: torque about the axis point r x F = (0, 0.003, 0.011) x (0, 0, -w)
+        CHECK(s.wall_torque(shaft).x().value() == doctest::Approx(-0.003 * w).epsilon(1e-4));
+        CHECK(std::abs(s.wall_torque(shaft).y().value()) < 1e-6 * w * 0.01);
+    }
+    SUBCASE("translating plane") {
+        // a wall of infinite mass moving at V towards a sphere at rest: an elastic, frictionless
+        // contact sends the sphere off at 2 V (momentum and energy in the wall's frame)
+        scene<contact::hertz, neighbour::brute_force> s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 1.0, .friction = 0.0});
+        const double V = 0.3;
+        geometry::rigid_motion push;
+        push.velocity = u::xyz(V, 0, 0) * u::metres_per_second;
+        const auto piston = s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(1, 0, 0)}, m, push, "piston");
+        s.add_particle({u::xyz(0.0015, 0, 0) * u::metres, 1e-3 * u::metres, m});
+        s.set_time_step(2e-6 * u::seconds);
+        s.run(5000);
+        const double vx = s.particles().column<field::velocity>()[0][0];
+        CHECK(vx == doctest::Approx(2 * V).epsilon(1e-4));
+        CHECK(s.wall_force(piston).x().value() == doctest::Approx(0.0));  // contact over
+    }
+}
+
 TEST_CASE("threads: the threaded pair loop gives the serial result to round-off") {
     auto final_state = [](int threads) {
         scene<contact::hertz_mindlin<>, neighbour::verlet_list<>> s;
