@@ -2,6 +2,8 @@
 // wall loops; a law is a pure function of these (plus its own per-contact state).
 #pragma once
 
+#include <cmath>
+
 #include "../core/vec3.hpp"
 
 namespace wetdem::contact {
@@ -34,5 +36,18 @@ struct normal_response {
     T damping;    ///< normal damping coefficient gamma_n (N s/m)
     T spread;     ///< stiffness scale for the tangential spring (Hertz: a = sqrt(R* overlap))
 };
+
+/// Keeps a spring history in the current tangent plane: projects out its normal component and
+/// restores its length (the contact frame rotated; the stored elastic energy did not change).
+template <class T>
+WETDEM_ALWAYS_INLINE void rotate_into_plane(vec3<T>& h, const vec3<T>& n) noexcept {
+    const T hn = dot(h, n);
+    if (hn != T(0)) {
+        const T before = norm2(h);
+        h -= hn * n;
+        const T after = norm2(h);
+        if (after > T(0)) h *= std::sqrt(before / after);
+    }
+}
 
 }  // namespace wetdem::contact

@@ -46,13 +46,7 @@ struct epsd {
                                                const coefficients<T>& c, state<T>& s,
                                                T dt) noexcept {
         vec3<T>& m = s.moment;
-        const T mn = dot(m, n);
-        if (mn != T(0)) {
-            const T before = norm2(m);
-            m -= mn * n;
-            const T after = norm2(m);
-            if (after > T(0)) m *= std::sqrt(before / after);
-        }
+        rotate_into_plane(m, n);
         const vec3<T> w_roll = w_rel - dot(w_rel, n) * n;
         const T kr = T(2.25) * nr.stiffness * c.mu_r * c.mu_r * r_eff * r_eff;
         m -= kr * dt * w_roll;

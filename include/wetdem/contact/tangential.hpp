@@ -54,14 +54,7 @@ struct coulomb_spring {
                                               const coefficients<T>& c, state<T>& s,
                                               T dt) noexcept {
         vec3<T>& xi = s.spring;
-        // rotate the history into the current tangent plane, keeping its length
-        const T xn = dot(xi, n);
-        if (xn != T(0)) {
-            const T before = norm2(xi);
-            xi -= xn * n;
-            const T after = norm2(xi);
-            if (after > T(0)) xi *= std::sqrt(before / after);
-        }
+        rotate_into_plane(xi, n);
         xi += vt * dt;
         const T kt = c.kt * nr.spread;
         const T gt = nr.damping * std::sqrt(kt / nr.stiffness);

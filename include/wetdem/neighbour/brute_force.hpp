@@ -13,20 +13,22 @@ struct neighbour_search_tag {};
 
 namespace wetdem::neighbour {
 
-/// Lists every pair (i < j) with |x_i - x_j| < r_i + r_j + extra; rebuilt every step.
-struct brute_force {
+/// What a search without a skin shares: no extra fields, rebuilt every step.
+struct rebuilt_every_step {
     using category = neighbour_search_tag;
     using fields = meta::type_list<>;
-    static constexpr const char* name = "brute_force";
-
     double skin() const noexcept { return 0.0; }
-
     template <class Store>
     bool needs_rebuild(const Store&, double) const noexcept {
         return true;
     }
     template <class Store>
     void mark_built(Store&) noexcept {}
+};
+
+/// Lists every pair (i < j) with |x_i - x_j| < r_i + r_j + extra; rebuilt every step.
+struct brute_force : rebuilt_every_step {
+    static constexpr const char* name = "brute_force";
 
     template <class Store>
     void build(const Store& s, double extra, pair_topology& out) {

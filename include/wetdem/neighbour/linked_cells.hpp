@@ -15,18 +15,8 @@
 
 namespace wetdem::neighbour {
 
-struct linked_cells {
-    using category = neighbour_search_tag;
-    using fields = meta::type_list<>;
+struct linked_cells : rebuilt_every_step {
     static constexpr const char* name = "linked_cells";
-
-    double skin() const noexcept { return 0.0; }
-    template <class Store>
-    bool needs_rebuild(const Store&, double) const noexcept {
-        return true;
-    }
-    template <class Store>
-    void mark_built(Store&) noexcept {}
 
     template <class Store>
     void build(const Store& s, double extra, pair_topology& out) {
