@@ -42,14 +42,15 @@ else()
 endif()
 
 # Opt-in: tune for the build machine (examples and benchmarks use it; never forced on users).
+# -fno-math-errno lets std::sqrt vectorise in the batched contact loops (wetdem never reads errno).
 add_library(wetdem_native INTERFACE)
 add_library(wetdem::native ALIAS wetdem_native)
-target_compile_options(wetdem_native INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native>)
+target_compile_options(wetdem_native INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-march=native -fno-math-errno>)
 
 # Project-only warnings.
 add_library(wetdem_dev INTERFACE)
 target_compile_options(wetdem_dev INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic $<$<BOOL:${WETDEM_WERROR}>:-Werror>>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -fno-math-errno $<$<BOOL:${WETDEM_WERROR}>:-Werror>>)
 
 # ---------------------------------------------------------------- install
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

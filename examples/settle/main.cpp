@@ -19,6 +19,7 @@ gen_packing.py box N FILE) and prints one JSON object.
   --threads T          OpenMP threads (default 1)
   --precision P        double|float (default double)
   --vtu DIR            write the end state as DIR/settle_000000.vtu (+ .pvd)
+  --sort-interval K    reorder particles spatially every K list builds (default 10, 0 = never)
 
 Physics (fixed, as in.settle.lmp): E = 1e7 Pa, nu = 0.3, e = 0.5, mu = 0.5 for particles and walls,
 gravity 9.81 m/s^2 along -z, dt = 5e-6 s, Verlet skin 0.2 mm.
@@ -29,7 +30,7 @@ particle at the end, as LAMMPS' contact/atom), rebuilds (neighbour-list builds),
 )";
 
 template <class Real>
-int run(const wetdem::io::lammps_data& data, long steps, int threads, const std::string& vtu) {
+int run(const wetdem::io::lammps_data& data, long steps, int threads, const std::string& vtu, long sort) {
     using namespace wetdem;
     namespace u = wetdem::units;
     using scene_t = scene<precision<Real>, contact::hertz_mindlin<>, integrate::velocity_verlet<>,
@@ -53,6 +54,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
     s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
     s.set_time_step(5.0e-6 * u::seconds);
     s.neighbour_search().set_skin(0.2e-3 * u::metres);
+    s.set_sort_interval(std::size_t(sort));
     set_threads(threads);
     s.prepare();
     const auto t0 = std::chrono::steady_clock::now();
@@ -75,7 +77,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
-    wetdem::examples::cli args(argc, argv, help, {"data", "steps", "threads", "precision", "vtu"});
+    wetdem::examples::cli args(argc, argv, help, {"data", "steps", "threads", "precision", "vtu", "sort-interval"});
     try {
         if (!args.has("data")) args.fail("--data is required");
         const auto data = wetdem::io::read_lammps_data(*args.text("data"));
@@ -84,9 +86,11 @@ int main(int argc, char** argv) {
         if (steps < 0) args.fail("--steps must be >= 0");
         if (threads < 1) args.fail("--threads must be >= 1");
         const std::string prec = args.text("precision", "double");
-        if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""));
+        const long sort = args.integer("sort-interval", 10);
+        if (sort < 0) args.fail("--sort-interval must be >= 0");
+        if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""), sort);
         if (prec != "double") args.fail("--precision must be double or float");
-        return run<double>(data, steps, threads, args.text("vtu", ""));
+        return run<double>(data, steps, threads, args.text("vtu", ""), sort);
     } catch (const std::exception& e) {
         std::cerr << e.what() << "\n";
         return 1;

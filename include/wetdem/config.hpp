@@ -43,6 +43,15 @@ inline int max_threads() noexcept {
 #endif
 }
 
+/// Threads in the current parallel region (1 outside one or without OpenMP).
+inline int num_threads() noexcept {
+#if defined(_OPENMP)
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
 inline int thread_id() noexcept {
 #if defined(_OPENMP)
     return omp_get_thread_num();

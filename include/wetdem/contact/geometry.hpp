@@ -34,20 +34,17 @@ struct normal_response {
     T fn;         ///< normal force magnitude along the normal (repulsive > 0)
     T stiffness;  ///< secant normal stiffness k_n = F_elastic / overlap
     T damping;    ///< normal damping coefficient gamma_n (N s/m)
-    T spread;     ///< stiffness scale for the tangential spring (Hertz: a = sqrt(R* overlap))
 };
 
 /// Keeps a spring history in the current tangent plane: projects out its normal component and
 /// restores its length (the contact frame rotated; the stored elastic energy did not change).
+/// Branch-free, so that loops over contacts vectorise.
 template <class T>
 WETDEM_ALWAYS_INLINE void rotate_into_plane(vec3<T>& h, const vec3<T>& n) noexcept {
-    const T hn = dot(h, n);
-    if (hn != T(0)) {
-        const T before = norm2(h);
-        h -= hn * n;
-        const T after = norm2(h);
-        if (after > T(0)) h *= std::sqrt(before / after);
-    }
+    const T before = norm2(h);
+    h -= dot(h, n) * n;
+    const T after = norm2(h);
+    h *= std::sqrt(before / (after == T(0) ? T(1) : after));  // h = 0 when after = 0
 }
 
 }  // namespace wetdem::contact

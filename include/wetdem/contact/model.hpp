@@ -53,9 +53,10 @@ struct model {
     /// Distance beyond touching at which the law still acts (0: dry contact).
     static constexpr double interaction_range = 0.0;
 
+    /// Per-contact history; value-initialised when a contact closes (the list that owns it keeps
+    /// a separate `closed` flag per entry, so an open entry never touches its state).
     template <class T>
     struct state {
-        T active = T(0);  ///< 1 while the contact is closed (history valid)
         [[no_unique_address]] std::conditional_t<Dashpot::extrapolates, vec3<T>, detail::empty> v_prev =
             init_v_prev<T>();
         [[no_unique_address]] typename Tangential::template state<T> t{};
@@ -83,19 +84,22 @@ struct model {
 
     /// The contact law: a pure function of the contact kinematics and its own history.
     /// `lag` is how far the integrator's velocity trails the force time, in steps (1/2 for
-    /// velocity Verlet and symplectic Euler).
+    /// velocity Verlet and symplectic Euler); `fresh` is true on the first step of a contact
+    /// (its state was just value-initialised).
     template <class T>
     WETDEM_ALWAYS_INLINE static pair_force<T> evaluate(const pair_kinematics<T>& k,
                                                        const coefficients<T>& c, state<T>& s,
-                                                       T dt, T lag = T(0.5)) noexcept {
+                                                       T dt, T lag = T(0.5),
+                                                       bool fresh = false) noexcept {
         vec3<T> vd = k.v_rel;  // velocity the dashpots see
         if constexpr (Dashpot::extrapolates) {
-            if (s.active != T(0)) vd += lag * (k.v_rel - s.v_prev);
+            const T w = fresh ? T(0) : lag;
+            vd += w * (k.v_rel - s.v_prev);
             s.v_prev = k.v_rel;
         } else {
             (void)lag;
+            (void)fresh;
         }
-        s.active = T(1);
         const T vn_d = dot(vd, k.normal);
         const normal_response<T> nr = Normal::force(k.overlap, vn_d, k.r_eff, k.m_eff, c.n);
         pair_force<T> out;

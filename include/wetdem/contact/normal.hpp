@@ -3,7 +3,7 @@
 //   compile(pair_elastic, interaction)   validating step, once per material pair
 //   force(overlap, vn, r_eff, m_eff, c)  -> normal_response (noexcept, no allocation)
 //   elastic_energy(overlap, r_eff, c)    stored elastic energy (energy balance checks)
-//   tangential_stiffness(pe, p)          coefficient of the tangential spring k_t / spread
+//   tangential_stiffness_ratio(pe, p)    k_t / k_n of the tangential spring (a constant)
 //   critical_time_step(...)              stability limit of the explicit step
 #pragma once
 
@@ -45,11 +45,10 @@ struct hertz {
     template <class T>
     WETDEM_ALWAYS_INLINE static normal_response<T> force(T overlap, T vn, T r_eff, T m_eff,
                                                          const coefficients<T>& c) noexcept {
-        const T a = std::sqrt(r_eff * overlap);
-        const T kn = c.k * a;
+        const T kn = c.k * std::sqrt(r_eff * overlap);
         const T gamma = c.alpha * std::sqrt(m_eff * kn);
         const T f = kn * overlap - gamma * vn;
-        return {f > T(0) ? f : T(0), kn, gamma, a};
+        return {std::max(f, T(0)), kn, gamma};
     }
 
     template <class T>
@@ -58,9 +57,9 @@ struct hertz {
         return 0.4 * c.k * std::sqrt(r_eff) * std::pow(overlap, 2.5);
     }
 
-    /// Mindlin no-slip tangential stiffness: k_t = 8 G* a.
-    static double tangential_stiffness(const pair_elastic& pe, const interaction&) {
-        return 8.0 * pe.g_star;
+    /// Mindlin no-slip tangential stiffness k_t = 8 G* a over k_n = (4/3) E* a (a constant).
+    static double tangential_stiffness_ratio(const pair_elastic& pe, const interaction&) {
+        return 8.0 * pe.g_star / (4.0 / 3.0 * pe.e_star);
     }
 
     /// Explicit-step stability: the Rayleigh time of the smallest sphere of either material.
@@ -99,7 +98,7 @@ struct linear {
     WETDEM_ALWAYS_INLINE static normal_response<T> force(T overlap, T vn, T, T m_eff,
                                                          const coefficients<T>& c) noexcept {
         const T gamma = c.zeta2 * std::sqrt(m_eff * c.k);
-        return {c.k * overlap - gamma * vn, c.k, gamma, T(1)};
+        return {c.k * overlap - gamma * vn, c.k, gamma};
     }
 
     template <class T>
@@ -107,9 +106,9 @@ struct linear {
         return 0.5 * c.k * overlap * overlap;
     }
 
-    /// Cundall-Strack tangential spring: k_t = ratio k_n.
-    static double tangential_stiffness(const pair_elastic&, const interaction& p) {
-        return p.tangential_stiffness_ratio * p.normal_stiffness->si();
+    /// Cundall-Strack tangential spring: k_t / k_n = interaction.tangential_stiffness_ratio.
+    static double tangential_stiffness_ratio(const pair_elastic&, const interaction& p) {
+        return p.tangential_stiffness_ratio;
     }
 
     /// Exact limit of one damped spring under leapfrog / velocity Verlet:

@@ -52,7 +52,8 @@ struct epsd {
         m -= kr * dt * w_roll;
         const T limit = c.mu_r * r_eff * nr.fn;
         const T m2 = norm2(m);
-        if (m2 > limit * limit) m *= (m2 > T(0) ? limit / std::sqrt(m2) : T(0));
+        const T scale = limit / std::sqrt(m2 == T(0) ? T(1) : m2);
+        m *= (m2 > limit * limit) ? scale : T(1);
         return m;
     }
 };

@@ -30,8 +30,9 @@ struct none {
 ///   xi += v_t dt (xi kept in the current tangent plane, its length preserved),
 ///   F_t = -k_t xi - gamma_t v_d,  |F_t| <= mu F_n  (on sliding xi = -F_t / k_t: the spring carries the limit),
 /// v_t the mid-step tangential velocity, v_d the one the dashpot sees (see dashpot::).
-/// With the Hertz normal slot k_t = 8 G* a (Mindlin no-slip), with the linear slot k_t = ratio k_n.
-/// gamma_t = gamma_n sqrt(k_t / k_n) (same damping ratio as the normal direction).
+/// With the Hertz normal slot k_t = 8 G* a (Mindlin no-slip), with the linear slot k_t = ratio k_n;
+/// either way k_t / k_n is a constant of the material pair. gamma_t = gamma_n sqrt(k_t / k_n)
+/// (the normal damping ratio).
 struct coulomb_spring {
     static constexpr bool active = true;
     template <class T>
@@ -40,12 +41,14 @@ struct coulomb_spring {
     };
     template <class T>
     struct coefficients {
-        T kt;        ///< k_t / spread
+        T kt_ratio;  ///< k_t / k_n
+        T gt_ratio;  ///< gamma_t / gamma_n = sqrt(k_t / k_n)
         T friction;  ///< mu
     };
     template <class T, class Normal>
     static coefficients<T> compile(const pair_elastic& pe, const interaction& p) {
-        return {T(Normal::tangential_stiffness(pe, p)), T(p.friction)};
+        const double r = Normal::tangential_stiffness_ratio(pe, p);
+        return {T(r), T(std::sqrt(r)), T(p.friction)};
     }
 
     template <class T>
@@ -56,17 +59,21 @@ struct coulomb_spring {
         vec3<T>& xi = s.spring;
         rotate_into_plane(xi, n);
         xi += vt * dt;
-        const T kt = c.kt * nr.spread;
-        const T gt = nr.damping * std::sqrt(kt / nr.stiffness);
+        const T kt = c.kt_ratio * nr.stiffness;
+        const T gt = c.gt_ratio * nr.damping;
         vec3<T> ft = -kt * xi - gt * vt_d;
         const T limit = c.friction * nr.fn;
         const T f2 = norm2(ft);
-        if (f2 > limit * limit) {
-            ft *= (f2 > T(0) ? limit / std::sqrt(f2) : T(0));
-            // sliding: the spring holds the Coulomb force alone (a spring that also absorbed the
-            // dashpot would point against the slip once the dashpot exceeds mu F_n)
-            xi = (kt > T(0)) ? vec3<T>(-ft / kt) : vec3<T>(vec3<T>::Zero());
-        }
+        // sliding (branch-free): scale the force onto the Coulomb limit; the spring then holds
+        // the Coulomb force alone (a spring that also absorbed the dashpot would point against
+        // the slip once the dashpot exceeds mu F_n)
+        const bool slide = f2 > limit * limit;
+        const T scale = limit / std::sqrt(f2 == T(0) ? T(1) : f2);
+        const T keep = slide ? scale : T(1);
+        ft *= keep;
+        const T sk = slide ? T(-1) / kt : T(0);
+        const T ok = slide ? T(0) : T(1);
+        xi = ok * xi + sk * ft;
         return ft;
     }
 };

@@ -1,7 +1,8 @@
-// Candidate pairs as a half list in CSR form: row i holds partners j > i in ascending order,
-// with each entry's contact history stored alongside (contiguous, no per-contact allocation).
-// On a rebuild the history of every pair present in both lists is carried over; on reordering
-// or removal of particles the list is remapped first.
+// Candidate pairs as a half list in CSR form: row i holds partners j > i in ascending order.
+// Each entry has a `closed` byte (the contact was touching at the last evaluation) and, for laws
+// with history, its state stored alongside (contiguous, no per-contact allocation): an open
+// entry costs one byte, never its state. On a rebuild the history of every pair present in both
+// lists is carried over; on reordering or removal of particles the list is remapped first.
 #pragma once
 
 #include <algorithm>
@@ -31,7 +32,8 @@ template <class State, bool Stored>
 class pair_list {
 public:
     pair_topology topo;
-    std::vector<State> state;  ///< aligned with topo.partner when Stored
+    std::vector<std::uint8_t> closed;  ///< aligned with topo.partner
+    std::vector<State> state;          ///< aligned with topo.partner when Stored
 
     /// Transposed index for the gather pass of threaded force loops: for particle j, the list
     /// entries k with partner[k] == j, ascending.
@@ -39,41 +41,49 @@ public:
 
     std::size_t size() const noexcept { return topo.size(); }
 
-    /// Replace the topology by a freshly built one and carry histories over by (i, j); `fresh`
-    /// gets the old topology back (its buffers are reused by the next build).
+    /// Replace the topology by a freshly built one and carry flags and histories over by
+    /// (i, j); `fresh` gets the old topology back (its buffers are reused by the next build).
     void adopt(pair_topology& fresh) {
-        if constexpr (Stored) {
-            std::vector<State>& next = spare_;
-            next.assign(fresh.size(), State{});
-            const std::size_t n = std::min(fresh.rows(), topo.rows());
-            for (std::size_t i = 0; i < n; ++i) {
-                std::uint32_t a = topo.row[i], ae = topo.row[i + 1];
-                std::uint32_t b = fresh.row[i], be = fresh.row[i + 1];
-                while (a < ae && b < be) {
-                    const auto pa = topo.partner[a], pb = fresh.partner[b];
-                    if (pa == pb) next[b++] = state[a++];
-                    else if (pa < pb) ++a;
-                    else ++b;
+        next_closed_.assign(fresh.size(), 0);
+        if constexpr (Stored) next_state_.resize(fresh.size());
+        const std::size_t n = std::min(fresh.rows(), topo.rows());
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint32_t a = topo.row[i], ae = topo.row[i + 1];
+            std::uint32_t b = fresh.row[i], be = fresh.row[i + 1];
+            while (a < ae && b < be) {
+                const auto pa = topo.partner[a], pb = fresh.partner[b];
+                if (pa == pb) {
+                    next_closed_[b] = closed[a];
+                    if constexpr (Stored)
+                        if (closed[a]) next_state_[b] = state[a];
+                    ++a;
+                    ++b;
+                } else if (pa < pb) {
+                    ++a;
+                } else {
+                    ++b;
                 }
             }
-            state.swap(next);
         }
+        closed.swap(next_closed_);
+        if constexpr (Stored) state.swap(next_state_);
         std::swap(topo, fresh);
         trow.clear();
         tentry.clear();
     }
 
-    /// Particle indices changed: where[old] is the new index (or removed_index). Entries are
-    /// re-keyed (owner = smaller new index) so that adopt() can match them after the rebuild.
+    /// Particle indices changed: where[old] is the new index (or removed_index). Closed entries
+    /// are re-keyed (owner = smaller new index) so that adopt() can match them after the rebuild;
+    /// open entries are dropped (the next build lists them again if they are still near).
     void remap(const std::vector<std::uint32_t>& where, std::size_t new_n) {
         const std::size_t old_n = topo.rows();
         std::vector<std::uint32_t> count(new_n + 1, 0);
+        auto keep = [&](std::size_t i, std::uint32_t k) {
+            return closed[k] && where[i] != removed_index && where[topo.partner[k]] != removed_index;
+        };
         for (std::size_t i = 0; i < old_n; ++i)
-            for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k) {
-                const auto a = where[i], b = where[topo.partner[k]];
-                if (a == removed_index || b == removed_index) continue;
-                ++count[std::min(a, b) + 1];
-            }
+            for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k)
+                if (keep(i, k)) ++count[std::min(where[i], where[topo.partner[k]]) + 1];
         for (std::size_t i = 0; i < new_n; ++i) count[i + 1] += count[i];
         pair_topology t;
         t.row = count;
@@ -82,10 +92,9 @@ public:
         std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
         for (std::size_t i = 0; i < old_n; ++i)
             for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k) {
+                if (!keep(i, k)) continue;
                 const auto a = where[i], b = where[topo.partner[k]];
-                if (a == removed_index || b == removed_index) continue;
-                const auto o = std::min(a, b);
-                const auto slot = fill[o]++;
+                const auto slot = fill[std::min(a, b)]++;
                 t.partner[slot] = std::max(a, b);
                 if constexpr (Stored) s[slot] = state[k];
             }
@@ -99,6 +108,7 @@ public:
                 }
         }
         topo = std::move(t);
+        closed.assign(topo.size(), 1);
         if constexpr (Stored) state.swap(s);
         trow.clear();
         tentry.clear();
@@ -115,7 +125,61 @@ public:
     }
 
 private:
-    std::vector<State> spare_;
+    std::vector<std::uint8_t> next_closed_;
+    std::vector<State> next_state_;
+};
+
+/// Particle-wall candidates of one wall: particles near it at the last build (ascending), with
+/// the same closed flag and history per entry as pair_list.
+template <class State, bool Stored>
+struct wall_list {
+    std::vector<std::uint32_t> particle;
+    std::vector<std::uint8_t> closed;
+    std::vector<State> state;
+
+    /// Replace the candidates by `fresh` (ascending), carrying flags and histories over.
+    void adopt(std::vector<std::uint32_t>& fresh) {
+        next_closed_.assign(fresh.size(), 0);
+        if constexpr (Stored) next_state_.resize(fresh.size());
+        std::size_t a = 0, b = 0;
+        while (a < particle.size() && b < fresh.size()) {
+            if (particle[a] == fresh[b]) {
+                next_closed_[b] = closed[a];
+                if constexpr (Stored)
+                    if (closed[a]) next_state_[b] = state[a];
+                ++a;
+                ++b;
+            } else if (particle[a] < fresh[b]) {
+                ++a;
+            } else {
+                ++b;
+            }
+        }
+        closed.swap(next_closed_);
+        if constexpr (Stored) state.swap(next_state_);
+        particle.swap(fresh);
+    }
+
+    /// Particle indices changed (see pair_list::remap); closed entries are kept, re-sorted.
+    void remap(const std::vector<std::uint32_t>& where) {
+        std::vector<std::pair<std::uint32_t, std::size_t>> kept;
+        for (std::size_t k = 0; k < particle.size(); ++k)
+            if (closed[k] && where[particle[k]] != removed_index) kept.push_back({where[particle[k]], k});
+        std::sort(kept.begin(), kept.end());
+        std::vector<std::uint32_t> p(kept.size());
+        std::vector<State> s(Stored ? kept.size() : 0);
+        for (std::size_t q = 0; q < kept.size(); ++q) {
+            p[q] = kept[q].first;
+            if constexpr (Stored) s[q] = state[kept[q].second];
+        }
+        particle.swap(p);
+        closed.assign(particle.size(), 1);
+        if constexpr (Stored) state.swap(s);
+    }
+
+private:
+    std::vector<std::uint8_t> next_closed_;
+    std::vector<State> next_state_;
 };
 
 }  // namespace wetdem

@@ -55,7 +55,6 @@ concept contact_law = std::same_as<typename L::category, contact_law_tag> && req
 template <class I>
 concept integrator = std::same_as<typename I::category, integrator_tag> && requires {
     { I::rotating } -> std::convertible_to<bool>;
-    { I::force_at_end } -> std::convertible_to<bool>;
     { I::velocity_lag } -> std::convertible_to<double>;
 };
 
@@ -63,6 +62,7 @@ template <class S>
 concept neighbour_search = std::same_as<typename S::category, neighbour_search_tag> &&
     std::default_initializable<S> && requires(const S& s) {
         typename S::fields;
+        { S::every_step } -> std::convertible_to<bool>;
         { s.skin() } -> std::convertible_to<double>;
     };
 

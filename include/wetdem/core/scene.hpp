@@ -1,7 +1,8 @@
 // The scene: a type composed of policies (precision, contact law, integrator, neighbour search),
 // its state plain SoA arrays, and one time step a short pipeline:
-//   1 integrator first half   2 walls moved   3 neighbour list rebuilt if needed
-//   4 pair and wall forces    5 integrator second half
+//   1 integrator advance, fused with the force reset and the Verlet displacement check
+//   2 walls moved   3 neighbour and wall lists rebuilt if needed (with periodic spatial sorting)
+//   4 pair and wall forces   5 integrator finish
 #pragma once
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -23,6 +25,7 @@
 #include "../units/vector.hpp"
 #include "error.hpp"
 #include "fields.hpp"
+#include "contact_batch.hpp"
 #include "pair_list.hpp"
 #include "parallel.hpp"
 #include "particle_store.hpp"
@@ -133,7 +136,9 @@ public:
         prepared_ = false;
     }
 
-    std::size_t add_particle(const particle& p) {
+    /// Adds a particle and returns its id (stable; the index of a particle changes when the
+    /// scene sorts particles spatially, see index_of()).
+    std::uint64_t add_particle(const particle& p) {
         check_material(p.material);
         const double r = check::positive("radius", units::si_value(p.radius));
         for (int d = 0; d < 3; ++d) {
@@ -155,17 +160,14 @@ public:
             col<field::angular_velocity>()[i] = p.angular_velocity.si().cast<real>();
             col<field::inv_inertia>()[i] = real(1.0 / (0.4 * mass * r * r));
         }
-        for (auto& w : planes_) w.state.emplace_back();
-        for (auto& w : cylinders_) w.state.emplace_back();
         prepared_ = false;
-        return i;
+        return col<field::id>()[i];
     }
 
     wall_id add_wall(const geometry::plane& shape, material_id m, const geometry::rigid_motion& motion = {},
                      std::string name = {}) {
         check_material(m);
         planes_.push_back({geometry::plane_si::from(shape), geometry::motion_si::from(motion), m.value});
-        planes_.back().state.resize(store_.size());
         const wall_id id = register_wall(kind::plane, planes_.size() - 1, std::move(name));
         planes_.back().name = walls_.back().name;
         return id;
@@ -174,7 +176,6 @@ public:
                      std::string name = {}) {
         check_material(m);
         cylinders_.push_back({geometry::cylinder_si::from(shape), geometry::motion_si::from(motion), m.value});
-        cylinders_.back().state.resize(store_.size());
         const wall_id id = register_wall(kind::cylinder, cylinders_.size() - 1, std::move(name));
         cylinders_.back().name = walls_.back().name;
         return id;
@@ -206,6 +207,9 @@ public:
         prepared_ = false;
     }
 
+    /// Reorder particles along the neighbour grid every `rebuilds` list builds (0: never).
+    void set_sort_interval(std::size_t rebuilds) { sort_interval_ = rebuilds; }
+
     /// Largest overlap at start, as a fraction of the smaller radius, before it is an error.
     void set_max_initial_overlap(double ratio) {
         max_initial_overlap_ = check::non_negative("max_initial_overlap", ratio);
@@ -223,14 +227,38 @@ public:
     void step() {
         if (!prepared_) prepare();
         const real dt = real(*dt_);
-        integrator::first_half(store_, dt);
-        const double tf = integrator::force_at_end ? time_ + *dt_ : time_;
-        move_walls(tf);
-        update_neighbours();
-        compute_forces(tf);
-        integrator::second_half(store_, dt);
+        // advance, reset the force to gravity and measure the displacement since the last build
+        // in one pass over the particles
+        auto* f = store_.template data<field::force>();
+        const auto* m = store_.template data<field::mass>();
+        const vec3<real> g = gravity_.cast<real>();
+        real moved2 = 0;
+        if constexpr (store_type::template has<field::reference_position>) {
+            const auto* x = store_.template data<field::position>();
+            const auto* x0 = store_.template data<field::reference_position>();
+            moved2 = integrator::advance(store_, dt, [=, this](std::size_t i) {
+                f[i] = m[i] * g;
+                if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
+                return (x[i] - x0[i]).squaredNorm();
+            });
+        } else {
+            integrator::advance(store_, dt, [=, this](std::size_t i) {
+                f[i] = m[i] * g;
+                if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
+                return real(0);
+            });
+        }
         time_ += *dt_;
         ++steps_;
+        move_walls(time_);
+        if (needs_rebuild(moved2)) {
+            check_finite_state();
+            rebuild_neighbours();
+        }
+        pair_forces();
+        wall_forces(planes_, time_);
+        wall_forces(cylinders_, time_);
+        integrator::finish(store_, dt);
     }
 
     void run(std::size_t steps) {
@@ -261,7 +289,14 @@ public:
         rebuild_neighbours();
         check_initial_overlaps();
         prepared_ = true;
-        compute_forces(time_);
+        auto* f = store_.template data<field::force>();
+        const auto* m = store_.template data<field::mass>();
+        for (std::size_t i = 0; i < store_.size(); ++i) f[i] = m[i] * gravity_.cast<real>();
+        if constexpr (rotating)
+            for (auto& t : col<field::torque>()) t.setZero();
+        pair_forces();
+        wall_forces(planes_, time_);
+        wall_forces(cylinders_, time_);
     }
 
     // ------------------------------------------------------------------ observers
@@ -299,7 +334,7 @@ public:
         double e = 0;
         const auto& x = col<field::position>();
         const auto& m = col<field::mass>();
-        for (std::size_t i = 0; i < store_.size(); ++i) e -= double(m[i]) * gravity_.dot(x[i].template cast<double>());
+        for (std::size_t i = 0; i < store_.size(); ++i) e -= double(m[i]) * gravity_.dot(x[i].template cast<double>().eigen());
         return units::energy::from_value(e);
     }
     /// Elastic energy stored in all particle-particle and particle-wall contacts (J).
@@ -383,7 +418,8 @@ private:
         Shape shape;
         geometry::motion_si motion;
         std::uint16_t material;
-        std::vector<state_type> state{};
+        wall_list<state_type, has_history> list{};  ///< candidates near the wall at the last build
+        Shape built{};                              ///< pose at the last build
         std::string name{};
         Eigen::Vector3d force{Eigen::Vector3d::Zero()}, torque{Eigen::Vector3d::Zero()};
     };
@@ -555,153 +591,131 @@ private:
         for (auto& w : cylinders_) w.shape.move_to(w.motion, t);
     }
 
-    void update_neighbours() {
-        if (search_.needs_rebuild(store_, 0.0)) {
-            check_finite_state();
-            rebuild_neighbours();
+    /// The lists stay valid while every particle moved less than half the skin and no wall's
+    /// surface moved more than half the skin since the last build (NaN forces a rebuild).
+    bool needs_rebuild(real moved2) const {
+        if constexpr (search_type::every_step) {
+            (void)moved2;
+            return true;
+        } else {
+            const double half = 0.5 * search_.skin();
+            if (!(double(moved2) <= half * half)) return true;
+            for (const auto& w : planes_)
+                if (w.shape.shift_bound(w.built, box_lo_, box_hi_) > half) return true;
+            for (const auto& w : cylinders_)
+                if (w.shape.shift_bound(w.built, box_lo_, box_hi_) > half) return true;
+            return false;
         }
     }
 
     void rebuild_neighbours() {
+        if (sort_interval_ > 0 && rebuilds_ % sort_interval_ == 0) sort_spatially();
         search_.build(store_, law::interaction_range, fresh_);
         pairs_.adopt(fresh_);
-        search_.mark_built(store_);
+        if constexpr (!search_type::every_step) {
+            auto& x0 = col<field::reference_position>();
+            const auto& x = col<field::position>();
+            std::copy(x.begin(), x.begin() + std::ptrdiff_t(store_.size()), x0.begin());
+        }
+        // particle bounding box (for the wall-shift bounds) and the wall candidate lists
+        const auto& x = col<field::position>();
+        box_lo_.setConstant(std::numeric_limits<double>::max());
+        box_hi_.setConstant(std::numeric_limits<double>::lowest());
+        for (const auto& p : x) {
+            box_lo_ = box_lo_.cwiseMin(p.template cast<double>().eigen());
+            box_hi_ = box_hi_.cwiseMax(p.template cast<double>().eigen());
+        }
+        build_wall_lists(planes_);
+        build_wall_lists(cylinders_);
         ++rebuilds_;
     }
 
-    // ------------------------------------------------------------------ forces
-    void compute_forces(double t) {
-        const std::size_t n = store_.size();
-        auto* f = store_.template data<field::force>();
-        const auto* m = store_.template data<field::mass>();
-        const vec3<real> g = gravity_.cast<real>();
-        parallel_for(n, [=](std::size_t i) { f[i] = m[i] * g; });
-        if constexpr (rotating) {
-            auto* tq = store_.template data<field::torque>();
-            parallel_for(n, [=](std::size_t i) { tq[i].setZero(); });
+    template <class W>
+    void build_wall_lists(std::vector<W>& list) {
+        const auto& x = col<field::position>();
+        const auto& r = col<field::radius>();
+        const real reach = real(search_.skin() + law::interaction_range);
+        for (auto& w : list) {
+            const auto pose = w.shape.template pose<real>();
+            fresh_walls_.clear();
+            for (std::size_t i = 0; i < store_.size(); ++i)
+                if (pose.distance(x[i]) < r[i] + reach) fresh_walls_.push_back(std::uint32_t(i));
+            w.list.adopt(fresh_walls_);
+            w.built = w.shape;
         }
-        if (use_threads(n)) pair_forces_threaded();
-        else pair_forces_serial();
-        wall_forces(planes_, t);
-        wall_forces(cylinders_, t);
     }
 
-    struct pair_eval {
-        bool touching;
-        contact::pair_force<real> pf;
-        vec3<real> n;
-        real li, lj;
-    };
-
-    /// Geometry and law for list entry k of row i.
-    WETDEM_ALWAYS_INLINE pair_eval evaluate_pair(std::size_t i, std::uint32_t j, std::uint32_t k, real dt) {
-        const auto* x = store_.template data<field::position>();
-        const auto* v = store_.template data<field::velocity>();
-        const auto* r = store_.template data<field::radius>();
-        const auto* im = store_.template data<field::inv_mass>();
-        const auto* mat = store_.template data<field::material>();
-        pair_eval e;
-        const vec3<real> d = x[i] - x[j];
-        const real rs = r[i] + r[j];
-        const real d2 = d.squaredNorm();
-        // the overlap itself decides: in float, sqrt(d2) may round above rs although d2 < rs^2
-        const real dist = d2 < rs * rs ? std::sqrt(d2) : rs;
-        if (!(dist < rs)) {
-            if constexpr (has_history)
-                if (pairs_.state[k].active != real(0)) pairs_.state[k] = state_type{};
-            e.touching = false;
-            return e;
-        }
-        e.touching = true;
-        contact::pair_kinematics<real> kin;
-        kin.normal = d / dist;
-        kin.overlap = rs - dist;
-        kin.r_eff = r[i] * r[j] / rs;
-        kin.m_eff = real(1) / (im[i] + im[j]);
-        e.li = r[i] - real(0.5) * kin.overlap;
-        e.lj = r[j] - real(0.5) * kin.overlap;
-        kin.v_rel = v[i] - v[j];
-        if constexpr (rotating) {
-            const auto* w = store_.template data<field::angular_velocity>();
-            kin.v_rel -= cross(vec3<real>(e.li * w[i] + e.lj * w[j]), kin.normal);
-            kin.w_rel = w[i] - w[j];
-        } else {
-            kin.w_rel.setZero();
-        }
-        e.n = kin.normal;
-        state_type dummy{};
-        state_type& s = [&]() -> state_type& {
-            if constexpr (has_history) return pairs_.state[k];
-            else return dummy;
-        }();
-        e.pf = law::evaluate(kin, coeff(mat[i], mat[j]), s, dt, velocity_lag);
-        return e;
-    }
-
-    void pair_forces_serial() {
+    /// Reorders the particles along a Z-order curve of cells about one diameter wide, so that
+    /// neighbours in space are neighbours in memory; histories follow (pair_list::remap).
+    void sort_spatially() {
         const std::size_t n = store_.size();
-        auto* f = store_.template data<field::force>();
-        const real dt = real(*dt_);
-        const auto& row = pairs_.topo.row;
-        const auto& partner = pairs_.topo.partner;
+        if (n < 2) return;
+        const auto& x = col<field::position>();
+        const auto& r = col<field::radius>();
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
+        double rmax = 0;
         for (std::size_t i = 0; i < n; ++i) {
-            for (auto k = row[i]; k < row[i + 1]; ++k) {
-                const auto j = partner[k];
-                const pair_eval e = evaluate_pair(i, j, k, dt);
-                if (!e.touching) continue;
-                f[i] += e.pf.force;
-                f[j] -= e.pf.force;
-                if constexpr (rotating) {
-                    auto* tq = store_.template data<field::torque>();
-                    const vec3<real> c = cross(e.n, e.pf.tangential);
-                    tq[i] += e.pf.rolling - e.li * c;
-                    tq[j] -= e.pf.rolling + e.lj * c;
-                }
-            }
+            lo = lo.cwiseMin(x[i].template cast<double>().eigen());
+            rmax = std::max(rmax, double(r[i]));
         }
+        const double inv_h = 1.0 / (2 * rmax + search_.skin() + law::interaction_range);
+        auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
+            v &= 0x1fffff;
+            v = (v | v << 32) & 0x1f00000000ffffULL;
+            v = (v | v << 16) & 0x1f0000ff0000ffULL;
+            v = (v | v << 8) & 0x100f00f00f00f00fULL;
+            v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+            v = (v | v << 2) & 0x1249249249249249ULL;
+            return v;
+        };
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint64_t c[3];
+            for (int d = 0; d < 3; ++d) c[d] = std::uint64_t(std::max(0.0, (double(x[i][d]) - lo[d]) * inv_h));
+            key[i] = {spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2, std::uint32_t(i)};
+        }
+        std::sort(key.begin(), key.end());
+        std::vector<std::uint32_t> order(n), where(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            order[i] = key[i].second;
+            where[key[i].second] = std::uint32_t(i);
+        }
+        store_.gather(order);
+        pairs_.remap(where, n);
+        for (auto& w : planes_) w.list.remap(where);
+        for (auto& w : cylinders_) w.list.remap(where);
     }
 
-    /// Two passes, no atomics: rows accumulate on their owner and record the partner's share,
-    /// then each particle gathers what its partners recorded. Same sums for any thread count.
-    void pair_forces_threaded() {
+    // ------------------------------------------------------------------ forces
+
+    using batch_type = detail::contact_batch<law, real, rotating, has_history>;
+
+    void pair_forces() {
         const std::size_t n = store_.size();
+        if (!use_threads(n)) {
+            if (batches_.empty()) batches_.emplace_back(std::make_unique<batch_type>());
+            pair_rows<false>(0, n, *batches_[0]);
+            return;
+        }
         if (pairs_.trow.size() != n + 1) pairs_.build_transpose(n);
         records_.resize(pairs_.size());
+        while (batches_.size() < std::size_t(max_threads())) batches_.emplace_back(std::make_unique<batch_type>());
         auto* f = store_.template data<field::force>();
-        const real dt = real(*dt_);
-        const auto& row = pairs_.topo.row;
-        const auto& partner = pairs_.topo.partner;
         WETDEM_OMP(parallel)
         {
-            WETDEM_OMP(for schedule(static))
-            for (std::size_t i = 0; i < n; ++i) {
-                vec3<real> fi = vec3<real>::Zero(), ti = vec3<real>::Zero();
-                for (auto k = row[i]; k < row[i + 1]; ++k) {
-                    const pair_eval e = evaluate_pair(i, partner[k], k, dt);
-                    auto& rec = records_[k];
-                    if (!e.touching) {
-                        rec.f.setZero();
-                        rec.tau_j.setZero();
-                        continue;
-                    }
-                    fi += e.pf.force;
-                    rec.f = e.pf.force;
-                    if constexpr (rotating) {
-                        const vec3<real> c = cross(e.n, e.pf.tangential);
-                        ti += e.pf.rolling - e.li * c;
-                        rec.tau_j = -(e.pf.rolling + e.lj * c);
-                    }
-                }
-                f[i] += fi;
-                if constexpr (rotating) store_.template data<field::torque>()[i] += ti;
-            }
+            // pass 1: rows of this thread; forces on the row owners, the partners' shares recorded
+            const std::size_t nt = std::size_t(num_threads()), t = std::size_t(thread_id());
+            pair_rows<true>(n * t / nt, n * (t + 1) / nt, *batches_[t]);
+            WETDEM_OMP(barrier)
+            // pass 2: every particle gathers what its partners recorded (no atomics)
             WETDEM_OMP(for schedule(static))
             for (std::size_t j = 0; j < n; ++j) {
-                vec3<real> fj = vec3<real>::Zero(), tj = vec3<real>::Zero();
+                vec3<real> fj, tj;
                 for (auto q = pairs_.trow[j]; q < pairs_.trow[j + 1]; ++q) {
-                    const auto& rec = records_[pairs_.tentry[q]];
-                    fj -= rec.f;
-                    if constexpr (rotating) tj += rec.tau_j;
+                    const auto k = pairs_.tentry[q];
+                    if (!pairs_.closed[k]) continue;
+                    fj -= records_[k].f;
+                    if constexpr (rotating) tj += records_[k].tau_j;
                 }
                 f[j] += fj;
                 if constexpr (rotating) store_.template data<field::torque>()[j] += tj;
@@ -709,9 +723,94 @@ private:
         }
     }
 
+    /// Rows [i0, i1): gathers touching pairs into the batch, evaluates full batches, scatters.
+    template <bool Threaded>
+    void pair_rows(std::size_t i0, std::size_t i1, batch_type& b) {
+        const auto* x = store_.template data<field::position>();
+        const auto* v = store_.template data<field::velocity>();
+        const auto* r = store_.template data<field::radius>();
+        const auto* im = store_.template data<field::inv_mass>();
+        const auto* mat = store_.template data<field::material>();
+        const std::uint32_t* row = pairs_.topo.row.data();
+        const std::uint32_t* partner = pairs_.topo.partner.data();
+        std::uint8_t* closed = pairs_.closed.data();
+        const bool uniform = materials_.size() == 1;
+        b.n = 0;
+        for (std::size_t i = i0; i < i1; ++i) {
+            const vec3<real> xi = x[i], vi = v[i];
+            const real ri = r[i], imi = im[i];
+            for (auto k = row[i]; k < row[i + 1]; ++k) {
+                const std::uint32_t j = partner[k];
+                const vec3<real> d = xi - x[j];
+                const real d2 = d.squaredNorm(), rs = ri + r[j];
+                if (!(d2 < rs * rs)) {
+                    closed[k] = 0;
+                    continue;
+                }
+                const int q = b.n++;
+                b.i[q] = std::uint32_t(i);
+                b.j[q] = j;
+                b.k[q] = k;
+                b.dx[q] = d[0];
+                b.dy[q] = d[1];
+                b.dz[q] = d[2];
+                b.d2[q] = d2;
+                b.ri[q] = ri;
+                b.rj[q] = r[j];
+                b.imi[q] = imi;
+                b.imj[q] = im[j];
+                const vec3<real> dv = vi - v[j];
+                b.vx[q] = dv[0];
+                b.vy[q] = dv[1];
+                b.vz[q] = dv[2];
+                if constexpr (rotating) {
+                    const auto* w = store_.template data<field::angular_velocity>();
+                    for (int c = 0; c < 3; ++c) {
+                        b.wi[c][q] = w[i][c];
+                        b.wj[c][q] = w[j][c];
+                    }
+                }
+                const bool fresh = !closed[k];
+                closed[k] = 1;
+                b.fresh[q] = fresh ? real(1) : real(0);
+                if constexpr (has_history) {
+                    if (fresh) b.zero_state(q);
+                    else b.put_state(q, pairs_.state[k]);
+                }
+                if (!uniform) b.put_coefficients(q, coeff(mat[i], mat[j]));
+                if (b.full()) flush<Threaded>(b, uniform);
+            }
+        }
+        flush<Threaded>(b, uniform);
+    }
+
+    template <bool Threaded>
+    void flush(batch_type& b, bool uniform) {
+        if (b.n == 0) return;
+        const real dt = real(*dt_);
+        if (uniform) b.template evaluate<true>(coeff_[0], dt, velocity_lag);
+        else b.template evaluate<false>(coeff_[0], dt, velocity_lag);
+        auto* f = store_.template data<field::force>();
+        for (int q = 0; q < b.n; ++q) {
+            const std::uint32_t i = b.i[q], j = b.j[q], k = b.k[q];
+            const vec3<real> fq(b.f[0][q], b.f[1][q], b.f[2][q]);
+            f[i] += fq;
+            if constexpr (Threaded) records_[k].f = fq;
+            else f[j] -= fq;
+            if constexpr (rotating) {
+                auto* tq = store_.template data<field::torque>();
+                tq[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
+                const vec3<real> tjq(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
+                if constexpr (Threaded) records_[k].tau_j = tjq;
+                else tq[j] += tjq;
+            }
+            if constexpr (has_history) pairs_.state[k] = b.get_state(q);
+        }
+        b.n = 0;
+    }
+
     template <class W>
     void wall_forces(std::vector<W>& list, double t) {
-        const std::size_t n = store_.size();
         const auto* x = store_.template data<field::position>();
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
@@ -724,7 +823,10 @@ private:
             const vec3<real> wv = w.motion.v.template cast<real>();
             const vec3<real> ww = w.motion.w.template cast<real>();
             const vec3<real> wc = w.motion.centre(t).template cast<real>();
-            const int nt = use_threads(n) ? max_threads() : 1;
+            const std::size_t nc = w.list.particle.size();
+            const std::uint32_t* cand = w.list.particle.data();
+            std::uint8_t* closed = w.list.closed.data();
+            const int nt = use_threads(nc) ? max_threads() : 1;
             auto& fsum = wall_fsum_;
             auto& tsum = wall_tsum_;
             fsum.assign(std::size_t(nt), Eigen::Vector3d::Zero());
@@ -733,12 +835,22 @@ private:
                 const std::size_t tid = std::size_t(thread_id());
                 Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
                 WETDEM_OMP(for schedule(static))
-                for (std::size_t i = 0; i < n; ++i) {
+                for (std::size_t q = 0; q < nc; ++q) {
+                    const std::size_t i = cand[q];
                     const real dist = pose.distance(x[i]);
-                    if (dist >= r[i]) {
-                        if constexpr (has_history)
-                            if (w.state[i].active != real(0)) w.state[i] = state_type{};
+                    if (!(dist < r[i])) {
+                        closed[q] = 0;
                         continue;
+                    }
+                    const bool fresh = !closed[q];
+                    state_type dummy{};
+                    state_type& s = [&]() -> state_type& {
+                        if constexpr (has_history) return w.list.state[q];
+                        else return dummy;
+                    }();
+                    if (fresh) {
+                        closed[q] = 1;
+                        s = state_type{};
                     }
                     contact::pair_kinematics<real> kin;
                     kin.normal = pose.normal(x[i]);
@@ -755,12 +867,7 @@ private:
                     } else {
                         kin.w_rel.setZero();
                     }
-                    state_type dummy{};
-                    state_type& s = [&]() -> state_type& {
-                        if constexpr (has_history) return w.state[i];
-                        else return dummy;
-                    }();
-                    const auto pf = law::evaluate(kin, coeff(mat[i], w.material), s, dt, velocity_lag);
+                    const auto pf = law::evaluate(kin, coeff(mat[i], w.material), s, dt, velocity_lag, fresh);
                     f[i] += pf.force;
                     const vec3<real> arm = cp - wc;
                     vec3<real> tw_i = -cross(arm, pf.force);
@@ -769,8 +876,8 @@ private:
                         tq[i] += pf.rolling - dist * cross(kin.normal, pf.tangential);
                         tw_i -= pf.rolling;
                     }
-                    fw -= pf.force.template cast<double>();
-                    tw += tw_i.template cast<double>();
+                    fw -= pf.force.template cast<double>().eigen();
+                    tw += tw_i.template cast<double>().eigen();
                 }
                 fsum[tid] = fw;
                 tsum[tid] = tw;
@@ -802,8 +909,12 @@ private:
     std::vector<wall_ref> walls_;
     pair_list<state_type, has_history> pairs_;
     pair_topology fresh_;
+    std::vector<std::uint32_t> fresh_walls_;
     std::vector<Eigen::Vector3d> wall_fsum_, wall_tsum_;
+    Eigen::Vector3d box_lo_{Eigen::Vector3d::Zero()}, box_hi_{Eigen::Vector3d::Zero()};
+    std::size_t sort_interval_ = 10;
     std::vector<detail::force_record<real, state_type>> records_;
+    std::vector<std::unique_ptr<batch_type>> batches_;
     search_type search_{};
     Eigen::Vector3d gravity_{Eigen::Vector3d::Zero()};
     std::optional<double> dt_;

@@ -4,6 +4,7 @@
 //   normal(x):   unit normal at the nearest surface point, pointing to the particle side.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -58,6 +59,16 @@ struct plane_si {
         p0 = p;
         n0 = n;
     }
+    /// Largest change of the signed distance of any point of the box [lo, hi] between the pose
+    /// `then` and the current pose (exact: the change is linear in the point).
+    double shift_bound(const plane_si& then, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+        double worst = 0;
+        for (int c = 0; c < 8; ++c) {
+            const Eigen::Vector3d x(c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]);
+            worst = std::max(worst, std::abs((x - p).dot(n) - (x - then.p).dot(then.n)));
+        }
+        return worst;
+    }
     template <class T>
     struct current {
         vec3<T> p, n;
@@ -93,6 +104,20 @@ struct cylinder_si {
     void rebase() {
         c0 = c;
         a0 = a;
+    }
+    /// Bound on the change of the distance to the surface of any point of the box [lo, hi]
+    /// between the pose `then` and the current one: |c - c'| + 2 |a - a'| max |x - c'|
+    /// (zero for a drum turning about its own axis).
+    double shift_bound(const cylinder_si& then, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+        const double da = (a - then.a).norm();
+        double reach = 0;
+        for (int k = 0; k < 8; ++k) {
+            const Eigen::Vector3d x(k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]);
+            reach = std::max(reach, (x - then.c).norm());
+        }
+        // moving the axis point along the axis does not move the surface
+        const Eigen::Vector3d dc = c - then.c;
+        return (dc - dc.dot(a) * a).norm() + 2 * da * reach;
     }
     template <class T>
     struct current {

@@ -1,8 +1,10 @@
-// Time integrators. An integrator provides
+// Time integrators. A step is advance() - forces - finish(). An integrator provides
 //   category = integrator_tag, rotating (whether the scene keeps rotational DOF),
-//   force_at_end (forces are evaluated at the end-of-step positions),
 //   velocity_lag (how far, in steps, the stored velocity trails the force evaluation),
-//   first_half(store, dt) before the force computation, second_half(store, dt) after it.
+//   advance(store, dt, hook): move the particles; hook(i) runs on each particle right after it
+//     moved (the scene resets its force there and measures its displacement) and advance
+//     returns the largest value hook returned (one pass over memory),
+//   finish(store, dt): what follows the force evaluation.
 #pragma once
 
 #include <cstddef>
@@ -28,46 +30,67 @@ struct translating {
 }  // namespace dof
 
 namespace detail {
+/// kick by hk, then drift by hd, then the hook, for every particle
+template <class Store, class T, class Hook>
+T kick_drift(Store& s, T hk, T hd, Hook&& hook) {
+    auto* x = s.template data<field::position>();
+    auto* v = s.template data<field::velocity>();
+    const auto* f = s.template data<field::force>();
+    const auto* im = s.template data<field::inv_mass>();
+    if constexpr (Store::template has<field::angular_velocity>) {
+        auto* w = s.template data<field::angular_velocity>();
+        const auto* t = s.template data<field::torque>();
+        const auto* ii = s.template data<field::inv_inertia>();
+        return parallel_max<T>(s.size(), [=, &hook](std::size_t i) {
+            v[i] += (hk * im[i]) * f[i];
+            w[i] += (hk * ii[i]) * t[i];
+            x[i] += hd * v[i];
+            return hook(i);
+        });
+    } else {
+        return parallel_max<T>(s.size(), [=, &hook](std::size_t i) {
+            v[i] += (hk * im[i]) * f[i];
+            x[i] += hd * v[i];
+            return hook(i);
+        });
+    }
+}
+
 template <class Store, class T>
 void kick(Store& s, T h) {
     auto* v = s.template data<field::velocity>();
     const auto* f = s.template data<field::force>();
     const auto* im = s.template data<field::inv_mass>();
-    const std::size_t n = s.size();
-    parallel_for(n, [=](std::size_t i) { v[i] += (h * im[i]) * f[i]; });
     if constexpr (Store::template has<field::angular_velocity>) {
         auto* w = s.template data<field::angular_velocity>();
         const auto* t = s.template data<field::torque>();
         const auto* ii = s.template data<field::inv_inertia>();
-        parallel_for(n, [=](std::size_t i) { w[i] += (h * ii[i]) * t[i]; });
+        parallel_for(s.size(), [=](std::size_t i) {
+            v[i] += (h * im[i]) * f[i];
+            w[i] += (h * ii[i]) * t[i];
+        });
+    } else {
+        parallel_for(s.size(), [=](std::size_t i) { v[i] += (h * im[i]) * f[i]; });
     }
-}
-template <class Store, class T>
-void drift(Store& s, T h) {
-    auto* x = s.template data<field::position>();
-    const auto* v = s.template data<field::velocity>();
-    const std::size_t n = s.size();
-    parallel_for(n, [=](std::size_t i) { x[i] += h * v[i]; });
 }
 }  // namespace detail
 
 /// Velocity Verlet (kick-drift-kick): second order, symplectic, forces at the new positions.
-/// Velocity-dependent forces (damping) see the half-step velocity, as in LAMMPS' nve/sphere.
+/// Velocity-dependent forces see the half-step velocity, as in LAMMPS' nve/sphere (the contact
+/// laws' dashpot::extrapolated corrects for that).
 template <class Dof = dof::rotating>
 struct velocity_verlet {
     using category = integrator_tag;
     static constexpr bool rotating = Dof::value;
-    static constexpr bool force_at_end = true;
-    static constexpr double velocity_lag = 0.5;  ///< forces see v(t + dt/2)
+    static constexpr double velocity_lag = 0.5;  ///< forces at x(t + dt) see v(t + dt/2)
     static constexpr const char* name = "velocity_verlet";
 
-    template <class Store, class T>
-    static void first_half(Store& s, T dt) {
-        detail::kick(s, T(0.5) * dt);
-        detail::drift(s, dt);
+    template <class Store, class T, class Hook>
+    static T advance(Store& s, T dt, Hook&& hook) {
+        return detail::kick_drift(s, T(0.5) * dt, dt, hook);
     }
     template <class Store, class T>
-    static void second_half(Store& s, T dt) {
+    static void finish(Store& s, T dt) {
         detail::kick(s, T(0.5) * dt);
     }
 };
@@ -79,17 +102,15 @@ template <class Dof = dof::rotating>
 struct symplectic_euler {
     using category = integrator_tag;
     static constexpr bool rotating = Dof::value;
-    static constexpr bool force_at_end = false;
     static constexpr double velocity_lag = 0.5;  ///< forces at x(t) see v(t - dt/2)
     static constexpr const char* name = "symplectic_euler";
 
-    template <class Store, class T>
-    static void first_half(Store&, T) {}
-    template <class Store, class T>
-    static void second_half(Store& s, T dt) {
-        detail::kick(s, dt);
-        detail::drift(s, dt);
+    template <class Store, class T, class Hook>
+    static T advance(Store& s, T dt, Hook&& hook) {
+        return detail::kick_drift(s, dt, dt, hook);
     }
+    template <class Store, class T>
+    static void finish(Store&, T) {}
 };
 
 }  // namespace wetdem::integrate

@@ -17,13 +17,8 @@ namespace wetdem::neighbour {
 struct rebuilt_every_step {
     using category = neighbour_search_tag;
     using fields = meta::type_list<>;
+    static constexpr bool every_step = true;
     double skin() const noexcept { return 0.0; }
-    template <class Store>
-    bool needs_rebuild(const Store&, double) const noexcept {
-        return true;
-    }
-    template <class Store>
-    void mark_built(Store&) noexcept {}
 };
 
 /// Lists every pair (i < j) with |x_i - x_j| < r_i + r_j + extra; rebuilt every step.

@@ -8,7 +8,6 @@
 
 #include "../core/error.hpp"
 #include "../core/fields.hpp"
-#include "../core/parallel.hpp"
 #include "../core/pair_list.hpp"
 #include "../units/quantities.hpp"
 #include "linked_cells.hpp"
@@ -18,7 +17,10 @@ namespace wetdem::neighbour {
 template <class Base = linked_cells>
 struct verlet_list {
     using category = neighbour_search_tag;
+    /// The scene keeps the positions of the last build here and rebuilds once a particle has
+    /// moved more than half the skin (or a wall's surface has, see scene::needs_rebuild).
     using fields = meta::type_list<field::reference_position>;
+    static constexpr bool every_step = false;
     static constexpr const char* name = "verlet_list";
 
     verlet_list() = default;
@@ -30,28 +32,6 @@ struct verlet_list {
     /// Used by the scene when the user gave no skin.
     void default_skin(double s) {
         if (!skin_) skin_ = s;
-    }
-
-    /// True when a particle moved more than (skin - growth)/2 since the last build; `growth` is
-    /// how much the interaction range grew since then. NaN positions always trigger a rebuild.
-    template <class Store>
-    bool needs_rebuild(const Store& s, double growth) const {
-        using T = typename Store::real;
-        const auto* x = s.template data<field::position>();
-        const auto* x0 = s.template data<field::reference_position>();
-        const std::size_t n = s.size();
-        const double half = 0.5 * (skin() - growth);
-        if (!(half > 0)) return true;
-        const T lim = T(half * half);
-        const T worst = parallel_max<T>(n, [=](std::size_t i) { return (x[i] - x0[i]).squaredNorm(); });
-        return !(worst <= lim);
-    }
-
-    template <class Store>
-    void mark_built(Store& s) {
-        auto& x0 = s.template column<field::reference_position>();
-        const auto& x = s.template column<field::position>();
-        std::copy(x.begin(), x.begin() + std::ptrdiff_t(s.size()), x0.begin());
     }
 
     template <class Store>
