@@ -98,6 +98,7 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
         .add("mean_contacts", s.mean_contacts())
         .add("drive_torque", drive_torque(s, walls))
         .add("rebuilds", s.rebuilds())
+        .add("list_entries_per_particle", double(s.pairs().size()) / double(s.size()))
         .add("threads", max_threads());
     std::cout << j.str() << std::endl;
     return 0;

@@ -20,6 +20,8 @@ gen_packing.py box N FILE) and prints one JSON object.
   --precision P        double|float (default double)
   --vtu DIR            write the end state as DIR/settle_000000.vtu (+ .pvd)
   --sort-interval K    reorder particles spatially every K list builds (default 10, 0 = never)
+  --skin S             Verlet skin (m, default 2e-4 as in.settle.lmp; a performance knob only:
+                       the contacts and the results do not depend on it)
 
 Physics (fixed, as in.settle.lmp): E = 1e7 Pa, nu = 0.3, e = 0.5, mu = 0.5 for particles and walls,
 gravity 9.81 m/s^2 along -z, dt = 5e-6 s, Verlet skin 0.2 mm.
@@ -30,7 +32,8 @@ particle at the end, as LAMMPS' contact/atom), rebuilds (neighbour-list builds),
 )";
 
 template <class Real>
-int run(const wetdem::io::lammps_data& data, long steps, int threads, const std::string& vtu, long sort) {
+int run(const wetdem::io::lammps_data& data, long steps, int threads, const std::string& vtu, long sort,
+        double skin) {
     using namespace wetdem;
     namespace u = wetdem::units;
     using scene_t = scene<precision<Real>, contact::hertz_mindlin<>, integrate::velocity_verlet<>,
@@ -53,7 +56,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
     }
     s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
     s.set_time_step(5.0e-6 * u::seconds);
-    s.neighbour_search().set_skin(0.2e-3 * u::metres);
+    s.neighbour_search().set_skin(skin * u::metres);
     s.set_sort_interval(std::size_t(sort));
     set_threads(threads);
     s.prepare();
@@ -69,6 +72,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
         .add("kinetic_energy", s.kinetic_energy().value())
         .add("mean_contacts", s.mean_contacts())
         .add("rebuilds", s.rebuilds())
+        .add("list_entries_per_particle", double(s.pairs().size()) / double(s.size()))
         .add("threads", max_threads())
         .add("precision", std::string(sizeof(Real) == 4 ? "float" : "double"));
     std::cout << j.str() << std::endl;
@@ -77,7 +81,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
 }  // namespace
 
 int main(int argc, char** argv) {
-    wetdem::examples::cli args(argc, argv, help, {"data", "steps", "threads", "precision", "vtu", "sort-interval"});
+    wetdem::examples::cli args(argc, argv, help, {"data", "steps", "threads", "precision", "vtu", "sort-interval", "skin"});
     try {
         if (!args.has("data")) args.fail("--data is required");
         const auto data = wetdem::io::read_lammps_data(*args.text("data"));
@@ -88,9 +92,10 @@ int main(int argc, char** argv) {
         const std::string prec = args.text("precision", "double");
         const long sort = args.integer("sort-interval", 10);
         if (sort < 0) args.fail("--sort-interval must be >= 0");
-        if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""), sort);
+        const double skin = args.number("skin", 2e-4);
+        if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""), sort, skin);
         if (prec != "double") args.fail("--precision must be double or float");
-        return run<double>(data, steps, threads, args.text("vtu", ""), sort);
+        return run<double>(data, steps, threads, args.text("vtu", ""), sort, skin);
     } catch (const std::exception& e) {
         std::cerr << e.what() << "\n";
         return 1;

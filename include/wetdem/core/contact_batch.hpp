@@ -112,6 +112,47 @@ struct contact_batch {
             if constexpr (Stateful) put(st, q, s);
         }
     }
+
+    /// Particle-wall lanes: dx,dy,dz hold the wall normal, d2 the distance of the centre from the
+    /// surface (the lever arm), ri the radius, imi the inverse mass, v the velocity relative to
+    /// the wall surface at the contact point. Outputs f, ti (torque on the particle) and tj (the
+    /// rolling torque, which the wall receives with the opposite sign).
+    template <bool Uniform>
+    void evaluate_wall(const coefficients_type& c_in, const vec3<T>& wall_omega, T dt, T lag) noexcept {
+        const coefficients_type c0 = c_in;
+        const vec3<T> ww = wall_omega;
+        const int m = n;
+        for (int q = 0; q < m; ++q) {
+            const T dist = d2[q];
+            contact::pair_kinematics<T> kin;
+            kin.normal = vec3<T>(dx[q], dy[q], dz[q]);
+            kin.overlap = std::max(ri[q] - dist, T(0));
+            kin.r_eff = ri[q];
+            kin.m_eff = T(1) / imi[q];
+            kin.v_rel = vec3<T>(vx[q], vy[q], vz[q]);
+            if constexpr (Rotating) {
+                const vec3<T> a(wi[0][q], wi[1][q], wi[2][q]);
+                kin.v_rel -= dist * cross(a, kin.normal);
+                kin.w_rel = a - ww;
+            } else {
+                kin.w_rel.setZero();
+            }
+            state_type s = Stateful ? get<state_type>(st, q) : state_type{};
+            const coefficients_type c = Uniform ? c0 : get<coefficients_type>(co, q);
+            const contact::pair_force<T> pf = Law::evaluate(kin, c, s, dt, lag, fresh[q] != T(0));
+            f[0][q] = pf.force[0];
+            f[1][q] = pf.force[1];
+            f[2][q] = pf.force[2];
+            if constexpr (Rotating) {
+                const vec3<T> cn = cross(kin.normal, pf.tangential);
+                for (int d = 0; d < 3; ++d) {
+                    ti[d][q] = pf.rolling[d] - dist * cn[d];
+                    tj[d][q] = pf.rolling[d];
+                }
+            }
+            if constexpr (Stateful) put(st, q, s);
+        }
+    }
 };
 
 }  // namespace wetdem::detail

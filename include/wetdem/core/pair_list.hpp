@@ -35,10 +35,6 @@ public:
     std::vector<std::uint8_t> closed;  ///< aligned with topo.partner
     std::vector<State> state;          ///< aligned with topo.partner when Stored
 
-    /// Transposed index for the gather pass of threaded force loops: for particle j, the list
-    /// entries k with partner[k] == j, ascending.
-    std::vector<std::uint32_t> trow, tentry;
-
     std::size_t size() const noexcept { return topo.size(); }
 
     /// Replace the topology by a freshly built one and carry flags and histories over by
@@ -68,8 +64,6 @@ public:
         closed.swap(next_closed_);
         if constexpr (Stored) state.swap(next_state_);
         std::swap(topo, fresh);
-        trow.clear();
-        tentry.clear();
     }
 
     /// Particle indices changed: where[old] is the new index (or removed_index). Closed entries
@@ -110,18 +104,6 @@ public:
         topo = std::move(t);
         closed.assign(topo.size(), 1);
         if constexpr (Stored) state.swap(s);
-        trow.clear();
-        tentry.clear();
-    }
-
-    void build_transpose(std::size_t n) {
-        trow.assign(n + 1, 0);
-        for (auto j : topo.partner) ++trow[j + 1];
-        for (std::size_t j = 0; j < n; ++j) trow[j + 1] += trow[j];
-        tentry.resize(topo.size());
-        std::vector<std::uint32_t> fill(trow.begin(), trow.end() - 1);
-        for (std::size_t i = 0; i < topo.rows(); ++i)
-            for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k) tentry[fill[topo.partner[k]]++] = k;
     }
 
 private:

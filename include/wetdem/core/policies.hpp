@@ -56,6 +56,7 @@ template <class I>
 concept integrator = std::same_as<typename I::category, integrator_tag> && requires {
     { I::rotating } -> std::convertible_to<bool>;
     { I::velocity_lag } -> std::convertible_to<double>;
+    { I::deferrable_finish } -> std::convertible_to<bool>;
 };
 
 template <class S>

@@ -59,12 +59,6 @@ namespace detail {
 template <bool Rotating>
 using rotation_fields = std::conditional_t<Rotating, field::rotation, meta::type_list<>>;
 
-template <class T, class State>
-struct force_record {
-    vec3<T> f;      ///< force on the row owner i (partner gets -f)
-    vec3<T> tau_j;  ///< torque on the partner j
-};
-
 inline std::string fmt_vec(const Eigen::Vector3d& v) {
     std::ostringstream s;
     s.precision(6);
@@ -224,7 +218,17 @@ public:
     }
 
     // ------------------------------------------------------------------ running
-    void step() {
+    /// One time step; on return every column is at the new time.
+    void step() { step_impl(true); }
+
+    /// n time steps (the integrator's closing half kick is merged into the next step's opening
+    /// one where it can be: the same trajectory, one pass over the particles less per step).
+    void run(std::size_t steps) {
+        for (std::size_t s = 0; s < steps; ++s) step_impl(s + 1 == steps || !integrator::deferrable_finish);
+        check_finite_state();
+    }
+
+    void step_impl(bool finish) {
         if (!prepared_) prepare();
         const real dt = real(*dt_);
         // advance, reset the force to gravity and measure the displacement since the last build
@@ -233,6 +237,7 @@ public:
         const auto* m = store_.template data<field::mass>();
         const vec3<real> g = gravity_.cast<real>();
         real moved2 = 0;
+        const bool deferred = finish_deferred_;
         if constexpr (store_type::template has<field::reference_position>) {
             const auto* x = store_.template data<field::position>();
             const auto* x0 = store_.template data<field::reference_position>();
@@ -240,13 +245,13 @@ public:
                 f[i] = m[i] * g;
                 if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
                 return (x[i] - x0[i]).squaredNorm();
-            });
+            }, deferred);
         } else {
             integrator::advance(store_, dt, [=, this](std::size_t i) {
                 f[i] = m[i] * g;
                 if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
                 return real(0);
-            });
+            }, deferred);
         }
         time_ += *dt_;
         ++steps_;
@@ -255,15 +260,9 @@ public:
             check_finite_state();
             rebuild_neighbours();
         }
-        pair_forces();
-        wall_forces(planes_, time_);
-        wall_forces(cylinders_, time_);
-        integrator::finish(store_, dt);
-    }
-
-    void run(std::size_t steps) {
-        for (std::size_t s = 0; s < steps; ++s) step();
-        check_finite_state();
+        contact_forces(time_);
+        finish_deferred_ = !finish;
+        if (finish) integrator::finish(store_, dt);
     }
 
     /// Validates the whole set-up and computes the initial forces; step() calls it when needed.
@@ -294,9 +293,7 @@ public:
         for (std::size_t i = 0; i < store_.size(); ++i) f[i] = m[i] * gravity_.cast<real>();
         if constexpr (rotating)
             for (auto& t : col<field::torque>()) t.setZero();
-        pair_forces();
-        wall_forces(planes_, time_);
-        wall_forces(cylinders_, time_);
+        contact_forces(time_);
     }
 
     // ------------------------------------------------------------------ observers
@@ -690,211 +687,276 @@ private:
 
     using batch_type = detail::contact_batch<law, real, rotating, has_history>;
 
-    void pair_forces() {
+    /// Share of a pair for a partner owned by another thread, applied after the barrier.
+    struct cross_share {
+        std::uint32_t j;
+        vec3<real> f, tau;
+    };
+
+    /// Pair and wall forces. With threads, one parallel region: thread t owns a contiguous range
+    /// of the (spatially sorted) particles holding an equal share of the list entries. Pairs
+    /// inside the range scatter directly; pairs whose partner lies beyond it (a surface) are set
+    /// aside and applied by the partner's owner after a barrier; each thread then treats the wall
+    /// candidates of its own range. No atomics, a fixed order for a given thread count.
+    void contact_forces(double t) {
         const std::size_t n = store_.size();
+        const std::size_t nw = walls_.size();
         if (!use_threads(n)) {
             if (batches_.empty()) batches_.emplace_back(std::make_unique<batch_type>());
-            pair_rows<false>(0, n, *batches_[0]);
+            pair_rows(0, n, n, *batches_[0], nullptr);
+            wall_sums_.assign(nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+            wall_pass(0, n, t, *batches_[0], wall_sums_.data());
+            collect_wall_sums(1);
             return;
         }
-        if (pairs_.trow.size() != n + 1) pairs_.build_transpose(n);
-        records_.resize(pairs_.size());
-        while (batches_.size() < std::size_t(max_threads())) batches_.emplace_back(std::make_unique<batch_type>());
+        const std::size_t nt = std::size_t(max_threads());
+        while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
+        cross_.resize(nt);
+        wall_sums_.assign(nt * nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
         auto* f = store_.template data<field::force>();
+        const auto& row = pairs_.topo.row;
+        int used = 1;
         WETDEM_OMP(parallel)
         {
-            // pass 1: rows of this thread; forces on the row owners, the partners' shares recorded
-            const std::size_t nt = std::size_t(num_threads()), t = std::size_t(thread_id());
-            pair_rows<true>(n * t / nt, n * (t + 1) / nt, *batches_[t]);
+            const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
+            WETDEM_OMP(single)
+            used = int(k);
+            auto split = [&](std::size_t part) {  // first row of part `part`, by list entries
+                if (part == 0) return std::size_t(0);
+                if (part == k) return n;
+                const std::uint64_t want = std::uint64_t(row[n]) * part / k;
+                return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) -
+                                   row.begin());
+            };
+            const std::size_t lo = split(id), hi = split(id + 1);
+            cross_[id].clear();
+            pair_rows(lo, hi, hi, *batches_[id], &cross_[id]);
             WETDEM_OMP(barrier)
-            // pass 2: every particle gathers what its partners recorded (no atomics)
-            WETDEM_OMP(for schedule(static))
-            for (std::size_t j = 0; j < n; ++j) {
-                vec3<real> fj, tj;
-                for (auto q = pairs_.trow[j]; q < pairs_.trow[j + 1]; ++q) {
-                    const auto k = pairs_.tentry[q];
-                    if (!pairs_.closed[k]) continue;
-                    fj -= records_[k].f;
-                    if constexpr (rotating) tj += records_[k].tau_j;
-                }
-                f[j] += fj;
-                if constexpr (rotating) store_.template data<field::torque>()[j] += tj;
+            for (std::size_t u = 0; u < k; ++u)
+                for (const auto& c : cross_[u])
+                    if (c.j >= lo && c.j < hi) {
+                        f[c.j] -= c.f;
+                        if constexpr (rotating) store_.template data<field::torque>()[c.j] += c.tau;
+                    }
+            wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
+        }
+        collect_wall_sums(std::size_t(used));
+    }
+
+    /// Every wall's candidates among the particles [lo, hi).
+    void wall_pass(std::size_t lo, std::size_t hi, double t, batch_type& b, std::pair<Eigen::Vector3d, Eigen::Vector3d>* sums) {
+        for (std::size_t w = 0; w < walls_.size(); ++w) {
+            const auto& ref = walls_[w];
+            auto run = [&](auto& wall) {
+                const auto& p = wall.list.particle;
+                const std::size_t q0 = std::size_t(std::lower_bound(p.begin(), p.end(), std::uint32_t(lo)) - p.begin());
+                const std::size_t q1 = std::size_t(std::lower_bound(p.begin(), p.end(), std::uint32_t(hi)) - p.begin());
+                wall_rows(wall, t, q0, q1, b, sums[w].first, sums[w].second);
+            };
+            if (ref.k == kind::plane) run(planes_[ref.index]);
+            else run(cylinders_[ref.index]);
+        }
+    }
+
+    void collect_wall_sums(std::size_t threads) {
+        const std::size_t nw = walls_.size();
+        for (std::size_t w = 0; w < nw; ++w) {
+            Eigen::Vector3d fs = Eigen::Vector3d::Zero(), ts = Eigen::Vector3d::Zero();
+            for (std::size_t t = 0; t < threads; ++t) {
+                fs += wall_sums_[t * nw + w].first;
+                ts += wall_sums_[t * nw + w].second;
             }
+            const auto& ref = walls_[w];
+            auto& e = ref.k == kind::plane ? planes_[ref.index].force : cylinders_[ref.index].force;
+            auto& tq = ref.k == kind::plane ? planes_[ref.index].torque : cylinders_[ref.index].torque;
+            e = fs;
+            tq = ts;
         }
     }
 
     /// Rows [i0, i1): gathers touching pairs into the batch, evaluates full batches, scatters.
-    template <bool Threaded>
-    void pair_rows(std::size_t i0, std::size_t i1, batch_type& b) {
+    /// The compaction is branch-free (every entry writes its lane, the count advances only when
+    /// it touches: the touching test is unpredictable); the rest of a lane is gathered once the
+    /// batch is full, for touching pairs only. Partners at or beyond `own` go to `cross`.
+    void pair_rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
         const auto* x = store_.template data<field::position>();
-        const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
-        const auto* im = store_.template data<field::inv_mass>();
-        const auto* mat = store_.template data<field::material>();
         const std::uint32_t* row = pairs_.topo.row.data();
         const std::uint32_t* partner = pairs_.topo.partner.data();
         std::uint8_t* closed = pairs_.closed.data();
         const bool uniform = materials_.size() == 1;
-        b.n = 0;
+        int n = 0;  // lanes filled; a local, not b.n, so that it stays in a register
         for (std::size_t i = i0; i < i1; ++i) {
-            const vec3<real> xi = x[i], vi = v[i];
-            const real ri = r[i], imi = im[i];
-            for (auto k = row[i]; k < row[i + 1]; ++k) {
+            const vec3<real> xi = x[i];
+            const real ri = r[i];
+            const auto k1 = row[i + 1];
+            for (auto k = row[i]; k < k1; ++k) {
                 const std::uint32_t j = partner[k];
                 const vec3<real> d = xi - x[j];
                 const real d2 = d.squaredNorm(), rs = ri + r[j];
-                if (!(d2 < rs * rs)) {
-                    closed[k] = 0;
-                    continue;
+                const bool touching = d2 < rs * rs;
+                b.i[n] = std::uint32_t(i);
+                b.j[n] = j;
+                b.k[n] = k;
+                b.dx[n] = d[0];
+                b.dy[n] = d[1];
+                b.dz[n] = d[2];
+                b.d2[n] = d2;
+                const std::uint8_t was = closed[k];
+                b.fresh[n] = touching && !was ? real(1) : real(0);
+                closed[k] = std::uint8_t(touching);
+                n += touching;
+                if (n == batch_type::size) {
+                    b.n = n;
+                    complete_lanes(b, uniform);
+                    flush(b, uniform, own, cross);
+                    n = 0;
                 }
-                const int q = b.n++;
-                b.i[q] = std::uint32_t(i);
-                b.j[q] = j;
-                b.k[q] = k;
-                b.dx[q] = d[0];
-                b.dy[q] = d[1];
-                b.dz[q] = d[2];
-                b.d2[q] = d2;
-                b.ri[q] = ri;
-                b.rj[q] = r[j];
-                b.imi[q] = imi;
-                b.imj[q] = im[j];
-                const vec3<real> dv = vi - v[j];
-                b.vx[q] = dv[0];
-                b.vy[q] = dv[1];
-                b.vz[q] = dv[2];
-                if constexpr (rotating) {
-                    const auto* w = store_.template data<field::angular_velocity>();
-                    for (int c = 0; c < 3; ++c) {
-                        b.wi[c][q] = w[i][c];
-                        b.wj[c][q] = w[j][c];
-                    }
-                }
-                const bool fresh = !closed[k];
-                closed[k] = 1;
-                b.fresh[q] = fresh ? real(1) : real(0);
-                if constexpr (has_history) {
-                    if (fresh) b.zero_state(q);
-                    else b.put_state(q, pairs_.state[k]);
-                }
-                if (!uniform) b.put_coefficients(q, coeff(mat[i], mat[j]));
-                if (b.full()) flush<Threaded>(b, uniform);
             }
         }
-        flush<Threaded>(b, uniform);
+        b.n = n;
+        complete_lanes(b, uniform);
+        flush(b, uniform, own, cross);
     }
 
-    template <bool Threaded>
-    void flush(batch_type& b, bool uniform) {
-        if (b.n == 0) return;
+    /// The per-particle data, history and coefficients of every lane of the batch.
+    void complete_lanes(batch_type& b, bool uniform) {
+        const auto* v = store_.template data<field::velocity>();
+        const auto* r = store_.template data<field::radius>();
+        const auto* im = store_.template data<field::inv_mass>();
+        const auto* mat = store_.template data<field::material>();
+        const int n = b.n;
+        for (int q = 0; q < n; ++q) {
+            const std::uint32_t i = b.i[q], j = b.j[q], k = b.k[q];
+            b.ri[q] = r[i];
+            b.rj[q] = r[j];
+            b.imi[q] = im[i];
+            b.imj[q] = im[j];
+            const vec3<real> dv = v[i] - v[j];
+            b.vx[q] = dv[0];
+            b.vy[q] = dv[1];
+            b.vz[q] = dv[2];
+            if constexpr (rotating) {
+                const auto* w = store_.template data<field::angular_velocity>();
+                for (int c = 0; c < 3; ++c) {
+                    b.wi[c][q] = w[i][c];
+                    b.wj[c][q] = w[j][c];
+                }
+            }
+            if constexpr (has_history) {
+                if (b.fresh[q] != real(0)) b.zero_state(q);
+                else b.put_state(q, pairs_.state[k]);
+            }
+            if (!uniform) b.put_coefficients(q, coeff(mat[i], mat[j]));
+        }
+    }
+
+    void flush(batch_type& b, bool uniform, std::size_t own, std::vector<cross_share>* cross) {
+        const int n = b.n;
+        if (n == 0) return;
         const real dt = real(*dt_);
         if (uniform) b.template evaluate<true>(coeff_[0], dt, velocity_lag);
         else b.template evaluate<false>(coeff_[0], dt, velocity_lag);
         auto* f = store_.template data<field::force>();
-        for (int q = 0; q < b.n; ++q) {
+        for (int q = 0; q < n; ++q) {
             const std::uint32_t i = b.i[q], j = b.j[q], k = b.k[q];
             const vec3<real> fq(b.f[0][q], b.f[1][q], b.f[2][q]);
+            vec3<real> tjq;
             f[i] += fq;
-            if constexpr (Threaded) records_[k].f = fq;
-            else f[j] -= fq;
             if constexpr (rotating) {
                 auto* tq = store_.template data<field::torque>();
                 tq[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
-                const vec3<real> tjq(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
-                if constexpr (Threaded) records_[k].tau_j = tjq;
-                else tq[j] += tjq;
+                tjq = vec3<real>(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
+            }
+            if (j < own) {
+                f[j] -= fq;
+                if constexpr (rotating) store_.template data<field::torque>()[j] += tjq;
+            } else {
+                cross->push_back({j, fq, tjq});
             }
             if constexpr (has_history) pairs_.state[k] = b.get_state(q);
         }
         b.n = 0;
     }
 
+    /// Candidates [q0, q1) of wall w: touching ones gathered into the batch, evaluated, scattered;
+    /// the reaction force and torque (about the wall's rotation centre) summed into fw, tw.
     template <class W>
-    void wall_forces(std::vector<W>& list, double t) {
+    void wall_rows(W& w, double t, std::size_t q0, std::size_t q1, batch_type& b, Eigen::Vector3d& fw,
+                   Eigen::Vector3d& tw) {
         const auto* x = store_.template data<field::position>();
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
-        const auto* mass = store_.template data<field::mass>();
+        const auto* im = store_.template data<field::inv_mass>();
         const auto* mat = store_.template data<field::material>();
         auto* f = store_.template data<field::force>();
+        const auto pose = w.shape.template pose<real>();
+        const vec3<real> wv = w.motion.v.template cast<real>();
+        const vec3<real> ww = w.motion.w.template cast<real>();
+        const vec3<real> wc = w.motion.centre(t).template cast<real>();
+        const std::uint32_t* cand = w.list.particle.data();
+        std::uint8_t* closed = w.list.closed.data();
+        const bool uniform = materials_.size() == 1;
         const real dt = real(*dt_);
-        for (auto& w : list) {
-            const auto pose = w.shape.template pose<real>();
-            const vec3<real> wv = w.motion.v.template cast<real>();
-            const vec3<real> ww = w.motion.w.template cast<real>();
-            const vec3<real> wc = w.motion.centre(t).template cast<real>();
-            const std::size_t nc = w.list.particle.size();
-            const std::uint32_t* cand = w.list.particle.data();
-            std::uint8_t* closed = w.list.closed.data();
-            const int nt = use_threads(nc) ? max_threads() : 1;
-            auto& fsum = wall_fsum_;
-            auto& tsum = wall_tsum_;
-            fsum.assign(std::size_t(nt), Eigen::Vector3d::Zero());
-            tsum.assign(std::size_t(nt), Eigen::Vector3d::Zero());
-            auto body = [&]() {
-                const std::size_t tid = std::size_t(thread_id());
-                Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
-                WETDEM_OMP(for schedule(static))
-                for (std::size_t q = 0; q < nc; ++q) {
-                    const std::size_t i = cand[q];
-                    const real dist = pose.distance(x[i]);
-                    if (!(dist < r[i])) {
-                        closed[q] = 0;
-                        continue;
-                    }
-                    const bool fresh = !closed[q];
-                    state_type dummy{};
-                    state_type& s = [&]() -> state_type& {
-                        if constexpr (has_history) return w.list.state[q];
-                        else return dummy;
-                    }();
-                    if (fresh) {
-                        closed[q] = 1;
-                        s = state_type{};
-                    }
-                    contact::pair_kinematics<real> kin;
-                    kin.normal = pose.normal(x[i]);
-                    kin.overlap = r[i] - dist;
-                    kin.r_eff = r[i];
-                    kin.m_eff = mass[i];
-                    const vec3<real> cp = x[i] - dist * kin.normal;  // contact point on the surface
-                    const vec3<real> vw = wv + cross(ww, vec3<real>(cp - wc));
-                    kin.v_rel = v[i] - vw;
-                    if constexpr (rotating) {
-                        const auto* om = store_.template data<field::angular_velocity>();
-                        kin.v_rel -= dist * cross(om[i], kin.normal);
-                        kin.w_rel = om[i] - ww;
-                    } else {
-                        kin.w_rel.setZero();
-                    }
-                    const auto pf = law::evaluate(kin, coeff(mat[i], w.material), s, dt, velocity_lag, fresh);
-                    f[i] += pf.force;
-                    const vec3<real> arm = cp - wc;
-                    vec3<real> tw_i = -cross(arm, pf.force);
-                    if constexpr (rotating) {
-                        auto* tq = store_.template data<field::torque>();
-                        tq[i] += pf.rolling - dist * cross(kin.normal, pf.tangential);
-                        tw_i -= pf.rolling;
-                    }
-                    fw -= pf.force.template cast<double>().eigen();
-                    tw += tw_i.template cast<double>().eigen();
+        auto flush = [&]() {
+            if (b.n == 0) return;
+            if (uniform) b.template evaluate_wall<true>(coeff_[0], ww, dt, velocity_lag);
+            else b.template evaluate_wall<false>(coeff_[0], ww, dt, velocity_lag);
+            for (int q = 0; q < b.n; ++q) {
+                const std::uint32_t i = b.i[q], k = b.k[q];
+                const vec3<real> fq(b.f[0][q], b.f[1][q], b.f[2][q]);
+                f[i] += fq;
+                const vec3<real> n(b.dx[q], b.dy[q], b.dz[q]);
+                const vec3<real> arm = x[i] - b.d2[q] * n - wc;  // contact point - rotation centre
+                vec3<real> twq = -cross(arm, fq);
+                if constexpr (rotating) {
+                    store_.template data<field::torque>()[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
+                    twq -= vec3<real>(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
                 }
-                fsum[tid] = fw;
-                tsum[tid] = tw;
-            };
-            if (nt > 1) {
-                WETDEM_OMP(parallel)
-                body();
-            } else {
-                body();
+                fw -= fq.template cast<double>().eigen();
+                tw += twq.template cast<double>().eigen();
+                if constexpr (has_history) w.list.state[k] = b.get_state(q);
             }
-            w.force.setZero();
-            w.torque.setZero();
-            for (int k = 0; k < nt; ++k) {
-                w.force += fsum[std::size_t(k)];
-                w.torque += tsum[std::size_t(k)];
+            b.n = 0;
+        };
+        b.n = 0;
+        for (std::size_t qq = q0; qq < q1; ++qq) {
+            const std::uint32_t i = cand[qq];
+            const real dist = pose.distance(x[i]);
+            if (!(dist < r[i])) {
+                if (closed[qq]) closed[qq] = 0;
+                continue;
             }
+            const int q = b.n++;
+            b.i[q] = i;
+            b.k[q] = std::uint32_t(qq);
+            const vec3<real> n = pose.normal(x[i]);
+            b.dx[q] = n[0];
+            b.dy[q] = n[1];
+            b.dz[q] = n[2];
+            b.d2[q] = dist;
+            b.ri[q] = r[i];
+            b.imi[q] = im[i];
+            const vec3<real> cp = x[i] - dist * n;  // contact point on the surface
+            const vec3<real> dv = v[i] - (wv + cross(ww, vec3<real>(cp - wc)));
+            b.vx[q] = dv[0];
+            b.vy[q] = dv[1];
+            b.vz[q] = dv[2];
+            if constexpr (rotating) {
+                const auto* om = store_.template data<field::angular_velocity>();
+                for (int c = 0; c < 3; ++c) b.wi[c][q] = om[i][c];
+            }
+            const bool fresh = !closed[qq];
+            closed[qq] = 1;
+            b.fresh[q] = fresh ? real(1) : real(0);
+            if constexpr (has_history) {
+                if (fresh) b.zero_state(q);
+                else b.put_state(q, w.list.state[qq]);
+            }
+            if (!uniform) b.put_coefficients(q, coeff(mat[i], w.material));
+            if (b.full()) flush();
         }
+        flush();
     }
 
     // ------------------------------------------------------------------ data
@@ -910,11 +972,11 @@ private:
     pair_list<state_type, has_history> pairs_;
     pair_topology fresh_;
     std::vector<std::uint32_t> fresh_walls_;
-    std::vector<Eigen::Vector3d> wall_fsum_, wall_tsum_;
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> wall_sums_;  ///< (force, torque) per thread and wall
     Eigen::Vector3d box_lo_{Eigen::Vector3d::Zero()}, box_hi_{Eigen::Vector3d::Zero()};
     std::size_t sort_interval_ = 10;
-    std::vector<detail::force_record<real, state_type>> records_;
     std::vector<std::unique_ptr<batch_type>> batches_;
+    std::vector<std::vector<cross_share>> cross_;
     search_type search_{};
     Eigen::Vector3d gravity_{Eigen::Vector3d::Zero()};
     std::optional<double> dt_;
@@ -924,6 +986,7 @@ private:
     std::size_t steps_ = 0, rebuilds_ = 0;
     std::uint64_t next_id_ = 0;
     bool prepared_ = false;
+    bool finish_deferred_ = false;  ///< the last step left its closing half kick to the next
 };
 
 }  // namespace wetdem

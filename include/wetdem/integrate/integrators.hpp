@@ -4,7 +4,10 @@
 //   advance(store, dt, hook): move the particles; hook(i) runs on each particle right after it
 //     moved (the scene resets its force there and measures its displacement) and advance
 //     returns the largest value hook returned (one pass over memory),
-//   finish(store, dt): what follows the force evaluation.
+//   finish(store, dt): what follows the force evaluation,
+//   deferrable_finish: whether finish() is a half kick that the next advance may absorb
+//     (advance(store, dt, hook, true) then kicks by the full dt): a run of n steps makes one
+//     pass over the particles less per step and synchronises the velocities at its end.
 #pragma once
 
 #include <cstddef>
@@ -83,11 +86,12 @@ struct velocity_verlet {
     using category = integrator_tag;
     static constexpr bool rotating = Dof::value;
     static constexpr double velocity_lag = 0.5;  ///< forces at x(t + dt) see v(t + dt/2)
+    static constexpr bool deferrable_finish = true;
     static constexpr const char* name = "velocity_verlet";
 
     template <class Store, class T, class Hook>
-    static T advance(Store& s, T dt, Hook&& hook) {
-        return detail::kick_drift(s, T(0.5) * dt, dt, hook);
+    static T advance(Store& s, T dt, Hook&& hook, bool finish_deferred = false) {
+        return detail::kick_drift(s, finish_deferred ? dt : T(0.5) * dt, dt, hook);
     }
     template <class Store, class T>
     static void finish(Store& s, T dt) {
@@ -103,10 +107,11 @@ struct symplectic_euler {
     using category = integrator_tag;
     static constexpr bool rotating = Dof::value;
     static constexpr double velocity_lag = 0.5;  ///< forces at x(t) see v(t - dt/2)
+    static constexpr bool deferrable_finish = false;
     static constexpr const char* name = "symplectic_euler";
 
     template <class Store, class T, class Hook>
-    static T advance(Store& s, T dt, Hook&& hook) {
+    static T advance(Store& s, T dt, Hook&& hook, bool = false) {
         return detail::kick_drift(s, dt, dt, hook);
     }
     template <class Store, class T>

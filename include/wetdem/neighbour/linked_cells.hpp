@@ -9,6 +9,7 @@
 
 #include "../config.hpp"
 #include "../core/fields.hpp"
+#include "../core/parallel.hpp"
 #include "../core/pair_list.hpp"
 #include "../core/type_list.hpp"
 #include "brute_force.hpp"
@@ -67,16 +68,53 @@ struct linked_cells : rebuilt_every_step {
         for (std::size_t i = 0; i < n; ++i) sorted[fill_[cell_of[i]]++] = std::uint32_t(i);
     }
 
+    /// Half list of the binned particles; rows in contiguous blocks per thread, concatenated
+    /// in order (the same list for any thread count).
     template <class Store>
     void find_pairs(const Store& s, double extra, pair_topology& out) {
+        const std::size_t n = s.size();
+        out.clear(n);
+        const int nt = use_threads(n) ? max_threads() : 1;
+        if (nt == 1) {
+            rows(s, extra, 0, n, out.row.data(), out.partner, buf_);
+            return;
+        }
+        parts_.resize(std::size_t(nt));
+        bufs_.resize(std::size_t(nt));
+        WETDEM_OMP(parallel num_threads(nt))
+        {
+            const std::size_t k = std::size_t(num_threads()), t = std::size_t(thread_id());
+            const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
+            parts_[t].clear();
+            rows(s, extra, lo, hi, out.row.data(), parts_[t], bufs_[t]);
+            WETDEM_OMP(barrier)
+            WETDEM_OMP(single)
+            {
+                // row[] holds per-block offsets: shift each block by the entries before it
+                std::uint32_t base = 0;
+                for (std::size_t u = 0; u < k; ++u) {
+                    const std::size_t b0 = n * u / k, b1 = n * (u + 1) / k;
+                    for (std::size_t i = b0 + 1; i <= b1; ++i) out.row[i] += base;
+                    base += std::uint32_t(parts_[u].size());
+                }
+                out.partner.resize(base);
+            }
+            std::copy(parts_[t].begin(), parts_[t].end(), out.partner.begin() + out.row[lo]);
+        }
+    }
+
+    std::vector<std::uint32_t> cell_of, cell_start, sorted;
+
+private:
+    /// Rows [lo, hi): partners appended to `part`; row[i + 1] = entries of rows lo..i in `part`.
+    template <class Store>
+    void rows(const Store& s, double extra, std::size_t lo, std::size_t hi, std::uint32_t* row,
+              std::vector<std::uint32_t>& part, std::vector<std::uint32_t>& buf) const {
         using T = typename Store::real;
         const auto* x = s.template data<field::position>();
         const auto* r = s.template data<field::radius>();
-        const std::size_t n = s.size();
-        out.clear(n);
         const T e = T(extra);
-        auto& buf = buf_;
-        for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t i = lo; i < hi; ++i) {
             buf.clear();
             const std::int64_t c = cell_of[i];
             const std::int64_t cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1],
@@ -87,11 +125,11 @@ struct linked_cells : rebuilt_every_step {
                  z <= std::min(cz + 1, dims_[2] - 1); ++z)
                 for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0);
                      y <= std::min(cy + 1, dims_[1] - 1); ++y) {
-                    const std::int64_t row = (z * dims_[1] + y) * dims_[0];
+                    const std::int64_t rowc = (z * dims_[1] + y) * dims_[0];
                     const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0);
                     const std::int64_t x1 = std::min(cx + 1, dims_[0] - 1);
                     // cells x0..x1 of this row are contiguous in the sorted list
-                    for (auto k = cell_start[row + x0]; k < cell_start[row + x1 + 1]; ++k) {
+                    for (auto k = cell_start[std::size_t(rowc + x0)]; k < cell_start[std::size_t(rowc + x1 + 1)]; ++k) {
                         const std::uint32_t j = sorted[k];
                         if (j <= i) continue;
                         const T cut = ri + r[j];
@@ -99,14 +137,11 @@ struct linked_cells : rebuilt_every_step {
                     }
                 }
             std::sort(buf.begin(), buf.end());
-            out.partner.insert(out.partner.end(), buf.begin(), buf.end());
-            out.row[i + 1] = std::uint32_t(out.partner.size());
+            part.insert(part.end(), buf.begin(), buf.end());
+            row[i + 1] = std::uint32_t(part.size());
         }
     }
 
-    std::vector<std::uint32_t> cell_of, cell_start, sorted;
-
-private:
     template <class V>
     std::size_t cell_index(const V& p) const {
         std::int64_t idx[3];
@@ -121,6 +156,7 @@ private:
     double origin_[3]{0, 0, 0};
     double inv_h_ = 1.0;
     std::vector<std::uint32_t> fill_, buf_;
+    std::vector<std::vector<std::uint32_t>> parts_, bufs_;
 };
 
 }  // namespace wetdem::neighbour
