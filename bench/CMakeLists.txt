@@ -9,6 +9,7 @@ endfunction()
 wetdem_bench(bench_kernels bench_kernels.cpp)
 wetdem_bench(bench_steps bench_steps.cpp)
 wetdem_bench(work_precision work_precision.cpp)
+wetdem_bench(scaling scaling.cpp)
 
 if(WETDEM_BUILD_TESTS)
   # smoke runs: every benchmark executes (timings are not judged here)

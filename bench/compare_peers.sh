@@ -6,7 +6,7 @@
 # Environment (defaults in brackets):
 #   PEERS    [../shared/peers next to the repository]  the peers' scenes and run_baselines.sh
 #   SCENES   ["settle10k settle100k drum10k"]
-#   CODES    ["lammps liggghts"]
+#   CODES    ["lammps liggghts"]   (empty: wetdem only, on inputs already in WORKDIR)
 #   REPEATS  [3]       interleaved repetitions: peer, peer, wetdem, then the next repetition
 #   THREADS  [1]       wetdem threads (the peers run one MPI process)
 #   BUILD    [build]   wetdem build folder (examples/settle and examples/drum)
@@ -17,7 +17,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 PEERS="${PEERS:-$here/../shared/peers}"
 WORK="${1:-$here/build/peers-work}"
 SCENES="${SCENES:-settle10k settle100k drum10k}"
-CODES="${CODES:-lammps liggghts}"
+CODES="${CODES-lammps liggghts}"
 REPEATS="${REPEATS:-3}"
 THREADS="${THREADS:-1}"
 BUILD="${BUILD:-$here/build}"
@@ -97,8 +97,8 @@ for sc in scenes:
         if not rows:
             continue
         theirs = {r["run"]: float(r["psps"]) for r in rows}
-        ratios = [mine[k] / theirs[k] for k in theirs if k in mine]
-        s = [r for r in states if r["scene"] == sc and r["code"] == code]
+        ratios = [mine[k] / theirs[k] for k in theirs if k in mine] or [float("nan")]
+        s = [r for r in states if r["scene"] == sc and r["code"] == code and r["ke"] and r["contacts"]]
         ske = st.median(float(r["ke"]) for r in s) if s else float("nan")
         sc_ = st.median(float(r["contacts"]) for r in s) if s else float("nan")
         print(f"| {sc} | {code} | {len(theirs)} | {st.median(theirs.values()):.3g} | {ske:.4g} | {sc_:.4g} | "

@@ -34,31 +34,32 @@ public:
     pair_topology topo;
     std::vector<std::uint8_t> closed;  ///< aligned with topo.partner
     std::vector<State> state;          ///< aligned with topo.partner when Stored
+    /// Surface gap of each pair at the last build; the scene orders each row by it, so that a
+    /// row can stop at the first pair that cannot have closed yet.
+    std::vector<float> gap;
 
     std::size_t size() const noexcept { return topo.size(); }
 
     /// Replace the topology by a freshly built one and carry flags and histories over by
     /// (i, j); `fresh` gets the old topology back (its buffers are reused by the next build).
+    /// Rows may be in any order (the scene orders them by gap): partners are matched by a
+    /// linear scan of the old row (rows are short).
     void adopt(pair_topology& fresh) {
         next_closed_.assign(fresh.size(), 0);
         if constexpr (Stored) next_state_.resize(fresh.size());
         const std::size_t n = std::min(fresh.rows(), topo.rows());
         for (std::size_t i = 0; i < n; ++i) {
-            std::uint32_t a = topo.row[i], ae = topo.row[i + 1];
-            std::uint32_t b = fresh.row[i], be = fresh.row[i + 1];
-            while (a < ae && b < be) {
-                const auto pa = topo.partner[a], pb = fresh.partner[b];
-                if (pa == pb) {
-                    next_closed_[b] = closed[a];
-                    if constexpr (Stored)
-                        if (closed[a]) next_state_[b] = state[a];
-                    ++a;
-                    ++b;
-                } else if (pa < pb) {
-                    ++a;
-                } else {
-                    ++b;
-                }
+            const std::uint32_t a0 = topo.row[i], ae = topo.row[i + 1];
+            for (std::uint32_t b = fresh.row[i]; b < fresh.row[i + 1]; ++b) {
+                const auto pb = fresh.partner[b];
+                for (std::uint32_t a = a0; a < ae; ++a)
+                    if (topo.partner[a] == pb) {
+                        if (closed[a]) {
+                            next_closed_[b] = 1;
+                            if constexpr (Stored) next_state_[b] = state[a];
+                        }
+                        break;
+                    }
             }
         }
         closed.swap(next_closed_);

@@ -25,26 +25,29 @@ inline void parallel_for(std::size_t n, F&& f) {
     for (std::size_t i = 0; i < n; ++i) f(i);
 }
 
-/// max over i of f(i) (f returns a floating-point value; NaN wins).
+/// max over i of f(i) (f returns a floating-point value); NaN if any f(i) is NaN. A plain max
+/// and a separate NaN count, so that the loop vectorises.
 template <class T, class F>
 inline T parallel_max(std::size_t n, F&& f) {
     T worst = T(0);
-    auto fold = [](T a, T b) { return (b != b || a != a) ? std::numeric_limits<T>::quiet_NaN() : (b > a ? b : a); };
+    std::size_t nan = 0;
 #if defined(_OPENMP)
     if (use_threads(n)) {
-#pragma omp parallel
-        {
-            T local = T(0);
-#pragma omp for schedule(static) nowait
-            for (std::size_t i = 0; i < n; ++i) local = fold(local, f(i));
-#pragma omp critical(wetdem_parallel_max)
-            worst = fold(worst, local);
+#pragma omp parallel for schedule(static) reduction(max : worst) reduction(+ : nan)
+        for (std::size_t i = 0; i < n; ++i) {
+            const T v = f(i);
+            worst = v > worst ? v : worst;
+            nan += (v != v);
         }
-        return worst;
+        return nan ? std::numeric_limits<T>::quiet_NaN() : worst;
     }
 #endif
-    for (std::size_t i = 0; i < n; ++i) worst = fold(worst, f(i));
-    return worst;
+    for (std::size_t i = 0; i < n; ++i) {
+        const T v = f(i);
+        worst = v > worst ? v : worst;
+        nan += (v != v);
+    }
+    return nan ? std::numeric_limits<T>::quiet_NaN() : worst;
 }
 
 }  // namespace wetdem

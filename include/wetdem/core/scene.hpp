@@ -256,6 +256,9 @@ public:
         time_ += *dt_;
         ++steps_;
         move_walls(time_);
+        // a pair can have closed since the last build only if its gap then was below twice the
+        // largest displacement since (float rounding of the gaps covered by the margin)
+        reach_ = std::max(reach_, 2 * std::sqrt(double(moved2)) + 1e-4 * search_.skin());
         if (needs_rebuild(moved2)) {
             check_finite_state();
             rebuild_neighbours();
@@ -608,7 +611,9 @@ private:
     void rebuild_neighbours() {
         if (sort_interval_ > 0 && rebuilds_ % sort_interval_ == 0) sort_spatially();
         search_.build(store_, law::interaction_range, fresh_);
+        order_rows_by_gap(fresh_);
         pairs_.adopt(fresh_);
+        reach_ = 0;
         if constexpr (!search_type::every_step) {
             auto& x0 = col<field::reference_position>();
             const auto& x = col<field::position>();
@@ -625,6 +630,27 @@ private:
         build_wall_lists(planes_);
         build_wall_lists(cylinders_);
         ++rebuilds_;
+    }
+
+    /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them by
+    /// partner) and records the gaps in pairs_.gap.
+    void order_rows_by_gap(pair_topology& t) {
+        const auto& x = col<field::position>();
+        const auto& r = col<field::radius>();
+        gap_scratch_.resize(t.size());
+        for (std::size_t i = 0; i < t.rows(); ++i) {
+            const auto b = t.row[i], e = t.row[i + 1];
+            for (auto k = b; k < e; ++k) {
+                const auto j = t.partner[k];
+                gap_scratch_[k] = float(double((x[i] - x[j]).norm()) - double(r[i] + r[j]));
+            }
+            for (auto u = b + 1; u < e; ++u)
+                for (auto w = u; w > b && gap_scratch_[w - 1] > gap_scratch_[w]; --w) {
+                    std::swap(gap_scratch_[w - 1], gap_scratch_[w]);
+                    std::swap(t.partner[w - 1], t.partner[w]);
+                }
+        }
+        pairs_.gap.swap(gap_scratch_);
     }
 
     template <class W>
@@ -783,14 +809,18 @@ private:
         const auto* r = store_.template data<field::radius>();
         const std::uint32_t* row = pairs_.topo.row.data();
         const std::uint32_t* partner = pairs_.topo.partner.data();
+        const float* gap = pairs_.gap.data();
         std::uint8_t* closed = pairs_.closed.data();
         const bool uniform = materials_.size() == 1;
+        // rows are ordered by gap at build: past `reach` no pair can touch (or have touched)
+        const float reach = search_type::every_step ? std::numeric_limits<float>::max() : float(reach_);
         int n = 0;  // lanes filled; a local, not b.n, so that it stays in a register
         for (std::size_t i = i0; i < i1; ++i) {
             const vec3<real> xi = x[i];
             const real ri = r[i];
             const auto k1 = row[i + 1];
             for (auto k = row[i]; k < k1; ++k) {
+                if (gap[k] > reach) break;
                 const std::uint32_t j = partner[k];
                 const vec3<real> d = xi - x[j];
                 const real d2 = d.squaredNorm(), rs = ri + r[j];
@@ -972,6 +1002,8 @@ private:
     pair_list<state_type, has_history> pairs_;
     pair_topology fresh_;
     std::vector<std::uint32_t> fresh_walls_;
+    std::vector<float> gap_scratch_;
+    double reach_ = 0;  ///< twice the largest displacement since the last build
     std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> wall_sums_;  ///< (force, torque) per thread and wall
     Eigen::Vector3d box_lo_{Eigen::Vector3d::Zero()}, box_hi_{Eigen::Vector3d::Zero()};
     std::size_t sort_interval_ = 10;

@@ -3,10 +3,12 @@
 // modulus is not a yield stress, a spring stiffness is not a surface tension), as mp-units does.
 #pragma once
 
+#include <boost/units/base_units/metric/liter.hpp>
 #include <boost/units/cmath.hpp>
 #include <boost/units/quantity.hpp>
 #include <boost/units/systems/si.hpp>
 #include <boost/units/systems/si/prefixes.hpp>
+#include <type_traits>
 
 namespace wetdem::units {
 
@@ -41,6 +43,11 @@ public:
 
     constexpr kind_quantity() = default;
     constexpr kind_quantity(quantity_type q) : q_(q) {}  // NOLINT: implicit by design
+    /// From a quantity of the same dimension in another unit (e.g. millimetres, litres).
+    template <class Unit2>
+        requires(!std::is_same_v<Unit2, Unit> &&
+                 std::is_same_v<typename Unit2::dimension_type, typename Unit::dimension_type>)
+    kind_quantity(const quantity<Unit2>& q) : q_(quantity_type(q)) {}  // NOLINT
     template <class OtherKind>
     kind_quantity(const kind_quantity<OtherKind, Unit>&) = delete;
 
@@ -53,6 +60,10 @@ private:
 };
 
 namespace kind {
+struct permeability;
+struct viscosity;
+struct flow_rate;
+struct liquid_volume;
 struct youngs_modulus;
 struct shear_modulus;
 struct yield_stress;
@@ -64,6 +75,11 @@ using youngs_modulus = kind_quantity<kind::youngs_modulus, si::pressure>;
 using yield_stress = kind_quantity<kind::yield_stress, si::pressure>;
 using spring_stiffness = kind_quantity<kind::spring_stiffness, si::surface_tension>;
 using surface_tension = kind_quantity<kind::surface_tension, si::surface_tension>;
+/// Intrinsic permeability K of Darcy's law, an area (si::permeability is the magnetic one).
+using intrinsic_permeability = kind_quantity<kind::permeability, si::area>;
+using viscosity = kind_quantity<kind::viscosity, si::dynamic_viscosity>;
+using flow_rate = kind_quantity<kind::flow_rate, boost::units::divide_typeof_helper<si::volume, si::time>::type>;
+using liquid_volume = kind_quantity<kind::liquid_volume, si::volume>;
 
 /// SI value of a plain quantity.
 template <class Unit>
@@ -84,5 +100,12 @@ inline constexpr auto newtons_per_metre = si::newtons_per_meter;
 inline constexpr auto metres_per_second = si::meters_per_second;
 inline constexpr auto metres_per_second_squared = si::meters_per_second_squared;
 inline constexpr auto radians_per_second = si::radians_per_second;
+inline constexpr auto square_metres = si::square_meters;
+inline constexpr auto cubic_metres = si::cubic_meters;
+inline constexpr auto pascal_seconds = si::pascals * si::seconds;
+inline constexpr auto kilograms = si::kilograms;
+/// Litres (metric, converts to cubic metres): `0.5 * litres_per_second` is a flow rate.
+inline const auto litres = boost::units::metric::liter_base_unit::unit_type();
+inline const auto litres_per_second = litres / si::seconds;
 
 }  // namespace wetdem::units
