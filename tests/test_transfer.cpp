@@ -513,6 +513,62 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
     CHECK(s.critical_time_step().value() > 0);
 }
 
+TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its film; a liquid-slip wall none") {
+    using susp = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension>;
+    auto run = [](bool slip, bool moving_wall) {
+        susp s;
+        const auto cement = s.add_material({3150.0 * u::kilograms_per_cubic_metre, 5e6 * u::pascals, 0.3, "cement"});
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.0});  // tangential force: Bingham only
+        s.set_liquids(liquid::water_cement_model());
+        s.set_absorption(cement, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+        s.set_suspension({.regularisation = 0.5 * u::seconds, .min_layer = 1e-5 * u::metres});
+        const double rc = 0.5e-3, cap = liquid::cement_example().of_particle(rc, 1e-5);
+        const double ro = std::cbrt(rc * rc * rc + 3 * cap / (4 * std::numbers::pi));
+        geometry::rigid_motion slide;
+        if (moving_wall) slide.velocity = u::xyz(-0.02, 0.0, 0.0) * u::metres_per_second;
+        const auto floor = s.add_wall(geometry::plane{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0)}, cement, slide);
+        if (slip) s.set_liquid_slip(floor);
+        const auto v0 = moving_wall ? u::xyz(0.0, 0.0, 0.0) : u::xyz(0.02, 0.0, 0.0);
+        s.add_particle({u::xyz(0.0, 0.0, ro - 0.02e-3) * u::metres, rc * u::metres, cement, v0 * u::metres_per_second},
+                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
+        s.set_time_step(0.5 * s.critical_time_step());
+        s.step();
+        REQUIRE(s.moisture_state(0) == liquid::state::suspension);
+        const auto& p = s.particles();
+        const double dt = s.time_step(), m = double(p.column<field::mass>()[0]);
+        // the velocities the force pass saw: v = v_half + dt/2 f/m (and the spin likewise)
+        const Eigen::Vector3d f = p.column<field::force>()[0].eigen();
+        const Eigen::Vector3d v = p.column<field::velocity>()[0].eigen() - 0.5 * dt * f / m;
+        const Eigen::Vector3d w = p.column<field::angular_velocity>()[0].eigen() -
+                                  0.5 * dt * p.column<field::torque>()[0].eigen() * double(p.column<field::inv_inertia>()[0]);
+        const double z = p.column<field::position>()[0][2], R = p.column<field::radius>()[0];
+        const Eigen::Vector3d n(0, 0, 1);
+        const Eigen::Vector3d vwall = moving_wall ? Eigen::Vector3d(-0.02, 0, 0) : Eigen::Vector3d::Zero();
+        const Eigen::Vector3d slipv = v + w.cross(-z * n) - vwall;  // contact point over the wall
+        const Eigen::Vector3d vt = slipv - slipv.dot(n) * n;
+        // eq. (4) from its parts: r = R, h = film - overlap, phi = (core / R)^3, k = 1 (first step)
+        const double h = std::max(1e-5, (R - rc) - (R - z));
+        const double g = vt.norm() / h;
+        const double tau = 20.0 * (1 - std::exp(-0.5 * g)) + 0.1 * g;
+        const double expect = 4 * std::numbers::pi * R * R * tau / (std::pow(rc / R, 3) * 1.0);
+        const Eigen::Vector3d ft = f - f.dot(n) * n;
+        const Eigen::Vector3d fw = s.wall_force(floor).si();
+        return std::tuple{ft.norm(), expect, ft.dot(vt), (fw - fw.dot(n) * n + ft).norm()};
+    };
+    for (bool moving : {false, true}) {
+        const auto [ft, expect, power, reaction] = run(false, moving);
+        MESSAGE(std::string(moving ? "moving wall" : "sliding particle") << ": tangential force " << ft << " N, eq. (4) " << expect << " N");
+        CHECK(ft == doctest::Approx(expect).epsilon(1e-9).scale(0));
+        CHECK(power < 0);                    // it opposes the slip
+        CHECK(reaction <= 1e-12 * expect);   // the wall takes the reaction
+        const auto [ft_slip, e2, p2, r2] = run(true, moving);
+        CHECK(ft_slip == 0.0);  // the liquid slips over this wall
+        (void)e2;
+        (void)p2;
+        (void)r2;
+    }
+}
+
 TEST_CASE("stress: wet laws at the edges of their range create no energy and no NaN") {
     using susp = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension>;
     SUBCASE("a very viscous paste at high shear, at the scene's own stability limit") {

@@ -306,6 +306,17 @@ public:
         return id;
     }
 
+    /// An analytic wall over which the suspension's liquid slips freely: it keeps its dry
+    /// (normal, friction) contact with suspension particles but no Bingham layer of eq. (4) (the
+    /// default: the layer sticks to every analytic wall). For the end plates of a rheometer.
+    void set_liquid_slip(wall_id w, bool slip = true) requires suspensions {
+        const auto& ref = walls_.at(w.value);
+        if (ref.k == kind::plane) planes_[ref.index].liquid_slip = slip;
+        else if (ref.k == kind::cylinder) cylinders_[ref.index].liquid_slip = slip;
+        else throw invalid_parameter("set_liquid_slip: wall " + ref.name, double(w.value),
+                                     "a plane or cylinder (mesh walls have no Bingham layer)");
+    }
+
     /// A triangle-mesh wall (geometry/mesh.hpp) in its pose at t = now, moving rigidly. Face,
     /// edge and vertex contacts count once each; each keeps its own tangential history.
     wall_id add_wall(geometry::triangle_mesh mesh, material_id m, const geometry::rigid_motion& motion = {},
@@ -662,6 +673,7 @@ private:
             geometry::plane_si built;
             std::string name;
             Eigen::Vector3d force, torque;
+            bool liquid_slip;  // set-up (set_liquid_slip), not state: the loading scene has it
         };
         static_assert(sizeof(mesh_contact_state) == sizeof(mesh_contact_mirror) &&
                           sizeof(wall<geometry::plane_si>) == sizeof(plane_wall_mirror) &&
@@ -852,6 +864,7 @@ private:
         Shape built{};                              ///< pose at the last build
         std::string name{};
         Eigen::Vector3d force{Eigen::Vector3d::Zero()}, torque{Eigen::Vector3d::Zero()};
+        bool liquid_slip = false;  ///< no Bingham layer sticks to it (set_liquid_slip)
     };
 
     template <class F>
@@ -1380,6 +1393,12 @@ private:
                 for (std::size_t q = 0; q < w.list.particle.size(); ++q) {
                     const std::size_t i = w.list.particle[q];
                     auto& b = w.list.bridged[q];
+                    if constexpr (suspensions)
+                        if (st[i] == std::uint8_t(liquid::state::suspension)) {
+                            b = 0;
+                            if (!w.liquid_slip) suspension_wall(w, pose, i, c, fw, tw);
+                            continue;
+                        }
                     if (!(L[i] > 0) || !can_bridge(i)) {
                         b = 0;
                         continue;
@@ -1499,6 +1518,51 @@ private:
             tq[i] += cross(ri * nrm, res.force).template cast<real>();
             tq[j] += cross(rj * nrm, res.force).template cast<real>();
         }
+    }
+    /// Eq. (4) between a suspension particle and an analytic wall its outer sphere overlaps: the
+    /// wall is coated by the particle's own liquid, the layer is the film minus the overlap (at
+    /// least h_min), r = the particle's outer radius (rumpf_radius(r1)), phi = (core / outer)^3,
+    /// k the particle's coordination (the wall counts as a neighbour); v_t the slip of the
+    /// particle's contact point over the wall surface. The reaction enters the wall's force and
+    /// torque (about c). Tangential only, like the pair law.
+    template <class W, class Pose>
+    void suspension_wall(W& w, const Pose& pose, std::size_t i, const Eigen::Vector3d& c, Eigen::Vector3d& fw,
+                         Eigen::Vector3d& tw) requires suspensions {
+        const auto* x = store_.template data<field::position>();
+        const auto* v = store_.template data<field::velocity>();
+        const auto* r = store_.template data<field::radius>();
+        const auto* core = store_.template data<field::core_radius>();
+        const auto* type = store_.template data<field::liquid_type>();
+        auto* f = store_.template data<field::force>();
+        const double dist = double(pose.distance(x[i])), ri = double(r[i]);
+        const double overlap = ri - dist;
+        if (!(overlap > 0)) return;
+        ++next_coordination_[i];
+        const vec3<double> nrm = pose.normal(x[i]).template cast<double>();  // from the wall to i
+        const vec3<double> xi = x[i].template cast<double>();
+        const vec3<double> cp = xi - dist * nrm;  // contact point on the wall
+        vec3<double> vrel = v[i].template cast<double>() - vec3<double>(w.motion.surface_velocity(cp.eigen(), time_));
+        if constexpr (rotating) {
+            const auto* om = store_.template data<field::angular_velocity>();
+            vrel += cross(om[i].template cast<double>(), -dist * nrm);
+        }
+        const double ci = double(core[i]);
+        const double phi = (ci * ci * ci) / (ri * ri * ri);
+        const double k = std::max(1.0, double(coordination_.size() > i ? coordination_[i] : 0));
+        const std::size_t nt = wet_.types().size();
+        const auto& law = bingham_table_[std::size_t(type[i]) * nt + type[i]];
+        const auto res = contact::suspension::shear_force(law, nrm, vrel, contact::suspension::rumpf_radius(ri),
+                                                          contact::suspension::layer_thickness(ri - ci, overlap,
+                                                                                               suspension_h_min_),
+                                                          phi, k);
+        f[i] += res.force.template cast<real>();
+        if constexpr (rotating) {
+            auto* tq = store_.template data<field::torque>();
+            tq[i] += cross(-dist * nrm, res.force).template cast<real>();
+        }
+        const Eigen::Vector3d on_wall = -res.force.eigen();
+        fw += on_wall;
+        tw += (cp.eigen() - c).cross(on_wall);
     }
     /// Bingham laws per pair of liquid types (mean yield stress and plastic viscosity).
     void compile_suspension() requires suspensions {

@@ -1,0 +1,417 @@
+// rheometer: a virtual Couette rheometer for the suspension contacts (paper section 4.2, eq. 4).
+// Suspension particles (a solid core in a liquid film of cement paste) fill the gap between two
+// coaxial cylinders; the inner one turns, the outer one stands, and smooth end plates close the
+// gap (the liquid slips over them). In steady flow the torque T on the inner cylinder crosses
+// every cylinder of radius rho, so the shear stress there is tau(rho) = T / (2 pi rho^2 H); the
+// local shear rate comes from the particles' angular velocity profile, gammadot = rho domega/drho.
+// A straight-line fit of tau over gammadot where the suspension flows gives the yield stress and
+// the plastic viscosity of the simulated material.
+//
+// The compensation (the paper's "compensational" Bingham model, Figure 10). Eq. (4) takes the
+// contact's shear rate over the liquid layer h between the cores, and its force through Rumpf's
+// relation with the pair's own solid share phi = (core / outer)^3. A packing sheared at gammadot
+// then carries (docs/suspension.md, affine shear, bond normals uniform on the sphere, particles
+// spinning with the vorticity):
+//   tau = F_tau tau0_c + F_mu mu_c gammadot,
+//   F_tau = f_tau (1/V) sum_c A_c d_c / 3,    F_mu = f_mu (1/V) sum_c A_c d_c^2 / h_c / 3,
+// summed over the contacts of the packing at rest (A_c = 4 pi r^2 / (phi k) of eq. (4), d_c the
+// centre distance), with the sphere averages f_tau = 0.890, f_mu = 3/10 (computed below). With
+// contact parameters tau0_c = tau0 / F_tau and mu_c = mu_p / F_mu the material should flow as the
+// wanted Bingham fluid (tau0, mu_p): the rheometer checks how well this a-priori compensation
+// holds in the real, disordered, non-affine flow. --no-compensation gives the contacts tau0 and
+// mu_p themselves and shows how far the raw law is off.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <wetdem/wetdem.hpp>
+
+#include "../common/cli.hpp"
+
+namespace {
+const char* help = R"(usage: rheometer [options]          (SI units)
+
+  --yield-stress T0       wanted yield stress of the suspension (Pa, default 20)
+  --plastic-viscosity MU  wanted plastic viscosity (Pa s, default 1)
+  --rates LIST            nominal shear rates Omega R_i / gap, comma-separated (1/s, default 5,10,20,40)
+  --strain S              shear strain per rate; the second half is measured (default 3)
+  --core-radius R         mean core radius (m, default 3e-3; uniform +-10 %)
+  --gap G                 gap in mean particle diameters (default 6)
+  --inner-radius RI       inner cylinder radius in mean diameters (default 12)
+  --height H              distance of the end plates in mean diameters (default 3)
+  --packing PHI           outer-sphere packing fraction at the start (default 0.55)
+  --density RHO           particle density (kg/m^3, default 2000)
+  --youngs E              Young's modulus of the particles (Pa, default 2e4)
+  --regularisation M      Papanastasiou m (s; default 5 / the slowest contact shear rate)
+  --no-compensation       contacts get the wanted tau0 and mu_p as they are
+  --verbose               the pressing, relaxation and angular velocity profiles on stderr
+  --threads T             threads (default 1)
+  --seed S                packing seed (default 1)
+
+Output: one JSON object: rates (nominal), shear_rate and shear_stress (the measured local points
+used in the fit, 1/s and Pa), rate_of_point (the nominal rate of each point), yield_stress and
+plastic_viscosity (fitted), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
+plastic_viscosity_error (relative), contact_yield_stress, contact_plastic_viscosity,
+F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
+particle_steps_per_second.
+)";
+using namespace wetdem;
+namespace u = wetdem::units;
+using rheo_scene = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension>;
+
+/// Sphere averages of the eq. (4) stress of a bond network in affine simple shear v = gammadot y
+/// e_x, particles spinning with the vorticity (omega = -gammadot/2 e_z), lever d: the yield
+/// factor f_tau = 3 <(-u_t,x / |u_t|) n_y> and the viscous one f_mu = 3 <(-u_t,x / (gammadot d)) n_y>,
+/// u_t the contact slip. Midpoint quadrature over the sphere. (Without spin: 4/pi and 4/5.)
+std::pair<double, double> isotropic_spinning_factors(int n = 800) {
+    double fy = 0, fv = 0, wsum = 0;
+    for (int a = 0; a < n; ++a) {
+        const double th = (a + 0.5) * std::numbers::pi / n, st = std::sin(th);
+        for (int b = 0; b < 2 * n; ++b) {
+            const double ph = (b + 0.5) * std::numbers::pi / n;
+            const double nx = st * std::cos(ph), ny = st * std::sin(ph), nz = std::cos(th);
+            const double ux = -ny / 2, uy = -nx / 2;  // slip over gammadot d: translation + spin
+            const double un = ux * nx + uy * ny;
+            const double tx = ux - un * nx, ty = uy - un * ny, tz = -un * nz;
+            const double m = std::sqrt(tx * tx + ty * ty + tz * tz);
+            if (m > 0) fy += st * (-tx / m * ny);
+            fv += st * (-tx * ny);
+            wsum += st;
+        }
+    }
+    return {3 * fy / wsum, 3 * fv / wsum};
+}
+
+struct geometry_si {
+    double rc, d_mean, r_in, r_out, height;
+};
+
+struct grain {
+    Eigen::Vector3d x;
+    double core;
+};
+
+/// Builds the rheometer with paste parameters (tau0, mu_p) at the contacts.
+void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains, double tau0, double mu_p, double m,
+           double density, double youngs, wall_id& inner, wall_id& top, double top_height) {
+    const auto grain_mat = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "paste grain"});
+    const auto steel = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "steel"});
+    // no dry friction: the liquid layer carries the shear (eq. 4)
+    s.set_default_interaction({.restitution = 0.3, .friction = 0.0});
+    auto liquids = liquid::water_cement_model();
+    liquids.types[1].yield_stress = tau0 * u::pascals;
+    liquids.types[1].plastic_viscosity = mu_p * u::pascal_seconds;
+    s.set_liquids(liquids);
+    s.set_absorption(grain_mat, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+    s.set_transfer_interval(std::size_t(1) << 40);  // the paste is mixed already: no transfer
+    s.set_suspension({.regularisation = m * u::seconds, .min_layer = 0.05 * g.rc * u::metres});
+    inner = s.add_wall(geometry::cylinder{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0), g.r_in * u::metres,
+                                          geometry::cylinder::side::outside},
+                       steel, {}, "inner cylinder");
+    s.add_wall(geometry::cylinder{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0), g.r_out * u::metres,
+                                  geometry::cylinder::side::inside},
+               steel, {}, "outer cylinder");
+    const auto bottom = s.add_wall(geometry::plane{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0)}, steel, {}, "bottom");
+    top = s.add_wall(geometry::plane{u::xyz(0.0, 0.0, top_height) * u::metres, u::xyz(0.0, 0.0, -1.0)}, steel, {}, "top");
+    s.set_liquid_slip(bottom);
+    s.set_liquid_slip(top);
+    for (const auto& p : grains) {
+        const double cap = liquid::cement_example().of_particle(p.core, 1e-5);
+        s.add_particle({u::xyz(p.x[0], p.x[1], p.x[2]) * u::metres, p.core * u::metres, grain_mat},
+                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
+    }
+    s.set_max_initial_overlap(0.4);
+}
+
+std::vector<double> parse_list(const std::string& t) {
+    std::vector<double> v;
+    std::stringstream ss(t);
+    for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
+    return v;
+}
+
+/// Contacts of the packing (outer spheres overlapping; walls other than the plates count as
+/// neighbours): coordination per particle and the sums of eq. (4)'s A d and A d^2 / h.
+struct structure {
+    double sum_Ad = 0, sum_Ad2h = 0, mean_k = 0, mean_dh = 0, packing = 0;
+    double max_damping_rate = 0;  ///< max over particles of sum_c A_c / h_c / m (per unit viscosity)
+    std::size_t contacts = 0;
+};
+structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_min) {
+    const auto& p = s.particles();
+    const auto& x = p.column<field::position>();
+    const auto& r = p.column<field::radius>();
+    const auto& c = p.column<field::core_radius>();
+    const std::size_t n = p.size();
+    std::vector<int> k(n, 0);
+    struct bond {
+        std::size_t i, j;
+        double d, h;
+    };
+    std::vector<bond> bonds;
+    double vol = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        vol += 4.0 / 3.0 * std::numbers::pi * std::pow(double(r[i]), 3);
+        const double rho = std::hypot(double(x[i][0]), double(x[i][1]));
+        if (rho - g.r_in < r[i]) ++k[i];
+        if (g.r_out - rho < r[i]) ++k[i];
+        for (std::size_t j = i + 1; j < n; ++j) {
+            const double d = (x[j] - x[i]).norm();
+            if (d < r[i] + r[j]) {
+                ++k[i];
+                ++k[j];
+                const double h = std::max((r[i] - c[i]) + (r[j] - c[j]) - (r[i] + r[j] - d), h_min);
+                bonds.push_back({i, j, d, h});
+            }
+        }
+    }
+    structure st;
+    const double V = std::numbers::pi * (g.r_out * g.r_out - g.r_in * g.r_in) * g.height;
+    for (const auto& b : bonds) {
+        const double ri = r[b.i], rj = r[b.j], ci = c[b.i], cj = c[b.j];
+        const double rr = contact::suspension::rumpf_radius(ri, rj);
+        const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
+        const double kk = std::max(1.0, 0.5 * (k[b.i] + k[b.j]));
+        const double A = contact::suspension::rumpf_area(rr, phi, kk);
+        st.sum_Ad += A * b.d / V;
+        st.sum_Ad2h += A * b.d * b.d / b.h / V;
+        st.mean_dh += b.d / b.h;
+    }
+    std::vector<double> row(n, 0.0);
+    for (const auto& b : bonds) {
+        const double ri = r[b.i], rj = r[b.j], ci = c[b.i], cj = c[b.j];
+        const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
+        const double A = contact::suspension::rumpf_area(contact::suspension::rumpf_radius(ri, rj), phi,
+                                                         std::max(1.0, 0.5 * (k[b.i] + k[b.j])));
+        row[b.i] += A / b.h;
+        row[b.j] += A / b.h;
+    }
+    const auto& mass = p.column<field::mass>();
+    for (std::size_t i = 0; i < n; ++i) st.max_damping_rate = std::max(st.max_damping_rate, row[i] / double(mass[i]));
+    st.contacts = bonds.size();
+    st.mean_dh /= double(std::max<std::size_t>(1, bonds.size()));
+    double ks = 0;
+    for (int v : k) ks += v;
+    st.mean_k = ks / double(n);
+    st.packing = vol / V;
+    return st;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+    const examples::cli args(argc, argv, help,
+                             {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
+                              "height", "packing", "density", "youngs", "regularisation", "threads", "seed"},
+                             {"no-compensation", "verbose"});
+    const bool verbose = args.has("verbose");
+    const auto t_start = std::chrono::steady_clock::now();
+    const double tau0 = check::non_negative("yield-stress", args.number("yield-stress", 20.0));
+    const double mu_p = check::positive("plastic-viscosity", args.number("plastic-viscosity", 1.0));
+    const std::vector<double> rates = parse_list(args.text("rates", "5,10,20,40"));
+    for (double q : rates) check::positive("rates", q);
+    const double strain = check::positive("strain", args.number("strain", 3.0));
+    const double rc = check::positive("core-radius", args.number("core-radius", 3e-3));
+    const double density = check::positive("density", args.number("density", 2000.0));
+    const double youngs = check::positive("youngs", args.number("youngs", 2e4));
+    const double packing = check::open_interval("packing", args.number("packing", 0.55), 0.0, 1.0, "(0, 1)");
+    set_threads(int(args.integer("threads", 1)));
+    parallel_min_particles = 0;
+    const bool compensate = !args.has("no-compensation");
+
+    // geometry in mean outer diameters; the film of a grain at its capacity: outer = core 1.85^(1/3)
+    const double outer_ratio = std::cbrt(1.0 + liquid::cement_example().of_particle(1.0, 1e-5) / (4.0 / 3.0 * std::numbers::pi));
+    geometry_si g{};
+    g.rc = rc;
+    g.d_mean = 2 * rc * outer_ratio;
+    g.r_in = check::positive("inner-radius", args.number("inner-radius", 12.0)) * g.d_mean;
+    g.r_out = g.r_in + check::positive("gap", args.number("gap", 6.0)) * g.d_mean;
+    g.height = check::positive("height", args.number("height", 3.0)) * g.d_mean;
+
+    // grains at random in the annulus (random sequential placement with overlaps allowed up to
+    // a fraction, then pushed apart by the contacts while the suspension relaxes at rest)
+    std::mt19937_64 rng(std::uint64_t(args.integer("seed", 1)));
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    const double V = std::numbers::pi * (g.r_out * g.r_out - g.r_in * g.r_in) * g.height;
+    std::vector<grain> grains;
+    double vol = 0;
+    const double mean_cube = rc * rc * rc * (1 + 0.01);  // <c^3> of c uniform in rc (1 +- 0.1)
+    const std::size_t want = std::size_t(packing * V / (4.0 / 3.0 * std::numbers::pi * mean_cube * std::pow(outer_ratio, 3)));
+    // a loose simple-cubic lattice (no overlaps) in a taller cell; the top plate then presses
+    // it down to the cell height (the relaxation below)
+    const double a = 1.12 * 1.1 * g.d_mean;
+    double top0 = 0;
+    for (int iz = 0; grains.size() < want; ++iz) {
+        top0 = (iz + 1) * a;
+        for (double x = -g.r_out; x <= g.r_out && grains.size() < want; x += a)
+            for (double y = -g.r_out; y <= g.r_out && grains.size() < want; y += a) {
+                const double core = rc * (0.9 + 0.2 * uni(rng));
+                const double ro = core * outer_ratio;
+                const Eigen::Vector3d p(x + 0.02 * a * (uni(rng) - 0.5), y + 0.02 * a * (uni(rng) - 0.5), (iz + 0.5) * a);
+                const double rho = std::hypot(p[0], p[1]);
+                if (rho < g.r_in + 0.5 * a || rho > g.r_out - 0.5 * a) continue;
+                grains.push_back({p, core});
+                vol += 4.0 / 3.0 * std::numbers::pi * std::pow(ro, 3);
+            }
+    }
+
+    // 1 relax at rest with a liquid of no strength (an elastic, frictionless packing: its step
+    // limit is the normal contacts'), then measure the packing
+    const double h_min = 0.05 * rc;
+    double m_reg = args.number("regularisation", 0.0);
+    structure st;
+    double dt_elastic = 0;
+    {
+        rheo_scene relax;
+        wall_id inner{}, top{};
+        build(relax, g, grains, 0.0, 0.0, 1.0, density, youngs, inner, top, top0);
+        dt_elastic = relax.critical_time_step().value();
+        relax.set_time_step(0.3 * dt_elastic * u::seconds);
+        std::cerr << "relaxing " << grains.size() << " grains, dt " << relax.time_step() << " s\n";
+        const double t_press = 0.3;
+        relax.set_wall_motion(top, {u::xyz(0.0, 0.0, -(top0 - g.height) / t_press) * u::metres_per_second});
+        for (std::size_t k = 0; k < std::size_t(t_press / relax.time_step()); k += 200) {
+            relax.run(200);
+            if (verbose) std::cerr << "  press t " << relax.time() << " KE " << relax.kinetic_energy().value() << "\n";
+        }
+        relax.set_wall_motion(top, geometry::rigid_motion{});
+        for (int k = 0; k < 10; ++k) {
+            relax.run(std::size_t(0.005 / relax.time_step()));
+            if (verbose) std::cerr << "  t " << relax.time() << " s, kinetic energy " << relax.kinetic_energy().value() << " J\n";
+        }
+        const auto& x = relax.particles().column<field::position>();
+        const auto& c = relax.particles().column<field::core_radius>();
+        for (std::size_t i = 0; i < grains.size(); ++i) grains[i] = {x[i].template cast<double>().eigen(), double(c[i])};
+        st = measure_structure(relax, g, h_min);
+    }
+    const auto [f_tau, f_mu] = isotropic_spinning_factors();
+    const double F_tau = f_tau * st.sum_Ad / 3, F_mu = f_mu * st.sum_Ad2h / 3;
+    const double tau0_c = compensate ? tau0 / F_tau : tau0, mu_c = compensate ? mu_p / F_mu : mu_p;
+    // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contact shear rate
+    // (about half the slowest nominal rate times d/h, the contacts spinning with the flow)
+    const double slowest = *std::min_element(rates.begin(), rates.end());
+    if (!(m_reg > 0)) m_reg = 5.0 / (0.5 * slowest * st.mean_dh);
+    // The viscous step limit of this packing: the contacts' damping c = A (mu_c + m tau0_c) / h
+    // (the stiffest slope of the regularised law) summed over a particle's contacts, with 1/m +
+    // r^2/I = 3.5/m per particle and both partners moving (Gershgorin): dt < 2 m / (7 sum c).
+    // The scene's own bound assumes the worst of everything at once (h = h_min, k = 1, 12
+    // contacts) and is a hundred times smaller here; this one uses the packing at rest, with a
+    // safety factor 0.3 for layers that thin while it flows.
+    const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
+    // 2 shear at each rate in turn
+    rheo_scene s;
+    wall_id inner{}, top{};
+    build(s, g, grains, tau0_c, mu_c, m_reg, density, youngs, inner, top, g.height);
+    s.set_time_step(std::min(0.5 * dt_elastic, dt_viscous) * u::seconds, time_step_check::allow_unstable);
+    const double dt = s.time_step();
+    std::cerr << "shearing: contact tau0 " << tau0_c << " Pa, mu_p " << mu_c << " Pa s, m " << m_reg << " s, dt " << dt
+              << " s, d/h " << st.mean_dh << ", k " << st.mean_k << ", packing "
+              << st.packing << "\n";
+    const double gap = g.r_out - g.r_in;
+    const int nbins = int(std::round(gap / g.d_mean));
+    std::vector<double> point_rate, point_gd, point_tau;
+    std::size_t steps = 0;
+    for (double rate : rates) {
+        geometry::rigid_motion turn;
+        turn.angular_velocity = u::xyz(0.0, 0.0, rate * gap / g.r_in) * u::radians_per_second;
+        s.set_wall_motion(inner, turn);
+        const std::size_t n = std::size_t(strain / rate / dt);
+        s.run(n / 2);
+        std::vector<double> w_sum(nbins, 0), rho_sum(nbins, 0), cnt(nbins, 0);
+        double torque = 0;
+        int samples = 0;
+        const std::size_t every = std::max<std::size_t>(1, n / 200);
+        for (std::size_t k = n / 2; k < n; k += every) {
+            s.run(every);
+            const auto& x = s.particles().column<field::position>();
+            const auto& v = s.particles().column<field::velocity>();
+            for (std::size_t i = 0; i < s.particles().size(); ++i) {
+                const double px = x[i][0], py = x[i][1], rho = std::hypot(px, py);
+                const int b = std::clamp(int((rho - g.r_in) / gap * nbins), 0, nbins - 1);
+                w_sum[b] += (px * v[i][1] - py * v[i][0]) / (rho * rho);
+                rho_sum[b] += rho;
+                cnt[b] += 1;
+            }
+            torque += std::abs(s.wall_torque(inner).si()[2]);
+            ++samples;
+        }
+        steps += n;
+        torque /= samples;
+        {
+            const structure fs = measure_structure(s, g, h_min);
+            std::cerr << "  flowing: k " << fs.mean_k << ", d/h " << fs.mean_dh << ", F_tau " << f_tau * fs.sum_Ad / 3
+                      << ", F_mu " << f_mu * fs.sum_Ad2h / 3 << "\n";
+        }
+        if (verbose)
+            for (int b = 0; b < nbins; ++b)
+                std::cerr << "  bin " << b << " rho " << rho_sum[b] / cnt[b] << " omega " << w_sum[b] / cnt[b]
+                          << " (wall " << rate * gap / g.r_in << ")\n";
+        // points between neighbouring bins, leaving out the layer at each wall
+        for (int b = 1; b + 2 < nbins; ++b) {
+            const double w0 = w_sum[b] / cnt[b], w1 = w_sum[b + 1] / cnt[b + 1];
+            const double r0 = rho_sum[b] / cnt[b], r1 = rho_sum[b + 1] / cnt[b + 1];
+            const double rho = 0.5 * (r0 + r1);
+            const double gd = -rho * (w1 - w0) / (r1 - r0);  // the inner cylinder turns faster
+            const double tau = torque / (2 * std::numbers::pi * rho * rho * g.height);
+            // where the suspension flows: a plug (gammadot ~ 0, tau below the yield stress) is not
+            // on the flow curve
+            if (gd > 0.2 * rate) {
+                point_rate.push_back(rate);
+                point_gd.push_back(gd);
+                point_tau.push_back(tau);
+            }
+        }
+        std::cerr << "rate " << rate << " 1/s: torque " << torque << " N m, " << n << " steps\n";
+    }
+    // least squares tau = tau0 + mu gammadot
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double np = double(point_gd.size());
+    for (std::size_t k = 0; k < point_gd.size(); ++k) {
+        sx += point_gd[k];
+        sy += point_tau[k];
+        sxx += point_gd[k] * point_gd[k];
+        sxy += point_gd[k] * point_tau[k];
+    }
+    const double mu_fit = (np * sxy - sx * sy) / (np * sxx - sx * sx);
+    const double tau_fit = (sy - mu_fit * sx) / np;
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    examples::json_object out;
+    out.add("rates", rates)
+        .add("shear_rate", point_gd)
+        .add("shear_stress", point_tau)
+        .add("rate_of_point", point_rate)
+        .add("yield_stress", tau_fit)
+        .add("plastic_viscosity", mu_fit)
+        .add("wanted_yield_stress", tau0)
+        .add("wanted_plastic_viscosity", mu_p)
+        .add("yield_stress_error", tau0 > 0 ? (tau_fit - tau0) / tau0 : tau_fit)
+        .add("plastic_viscosity_error", (mu_fit - mu_p) / mu_p)
+        .add("compensated", compensate)
+        .add("contact_yield_stress", tau0_c)
+        .add("contact_plastic_viscosity", mu_c)
+        .add("F_tau", F_tau)
+        .add("F_mu", F_mu)
+        .add("f_tau", f_tau)
+        .add("f_mu", f_mu)
+        .add("mean_d_over_h", st.mean_dh)
+        .add("packing", st.packing)
+        .add("coordination", st.mean_k)
+        .add("regularisation", m_reg)
+        .add("particles", s.particles().size())
+        .add("steps", steps)
+        .add("dt", dt)
+        .add("seconds", seconds)
+        .add("particle_steps_per_second", double(steps) * double(s.particles().size()) / seconds);
+    std::cout << out.str() << "\n";
+    (void)vol;
+    return 0;
+} catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+}
