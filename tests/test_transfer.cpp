@@ -515,7 +515,7 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
 
 TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its film; a liquid-slip wall none") {
     using susp = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension>;
-    auto run = [](bool slip, bool moving_wall) {
+    auto run = [](bool slip, bool moving_wall, bool mesh = false) {
         susp s;
         const auto cement = s.add_material({3150.0 * u::kilograms_per_cubic_metre, 5e6 * u::pascals, 0.3, "cement"});
         s.set_default_interaction({.restitution = 0.5, .friction = 0.0});  // tangential force: Bingham only
@@ -526,7 +526,11 @@ TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its fi
         const double ro = std::cbrt(rc * rc * rc + 3 * cap / (4 * std::numbers::pi));
         geometry::rigid_motion slide;
         if (moving_wall) slide.velocity = u::xyz(-0.02, 0.0, 0.0) * u::metres_per_second;
-        const auto floor = s.add_wall(geometry::plane{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0)}, cement, slide);
+        // the floor z = 0: a plane, or a square of two triangles
+        const std::vector<Eigen::Vector3d> sq{{-0.01, -0.01, 0}, {0.01, -0.01, 0}, {0.01, 0.01, 0}, {-0.01, 0.01, 0}};
+        const std::vector<std::array<std::uint32_t, 3>> tri{{0, 1, 2}, {0, 2, 3}};
+        const auto floor = mesh ? s.add_wall(geometry::triangle_mesh::from_indexed(sq, tri, "floor"), cement, slide)
+                                : s.add_wall(geometry::plane{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0)}, cement, slide);
         if (slip) s.set_liquid_slip(floor);
         const auto v0 = moving_wall ? u::xyz(0.0, 0.0, 0.0) : u::xyz(0.02, 0.0, 0.0);
         s.add_particle({u::xyz(0.0, 0.0, ro - 0.02e-3) * u::metres, rc * u::metres, cement, v0 * u::metres_per_second},
@@ -566,6 +570,11 @@ TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its fi
         (void)e2;
         (void)p2;
         (void)r2;
+        // a mesh floor: the same layer against its nearest feature (here the face)
+        const auto [ft_mesh, e3, p3, r3] = run(false, moving, true);
+        CHECK(ft_mesh == doctest::Approx(e3).epsilon(1e-9).scale(0));
+        CHECK(p3 < 0);
+        CHECK(r3 <= 1e-12 * e3);
     }
 }
 

@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -39,24 +40,28 @@ const char* help = R"(usage: rheometer [options]          (SI units)
 
   --yield-stress T0       wanted yield stress of the suspension (Pa, default 20)
   --plastic-viscosity MU  wanted plastic viscosity (Pa s, default 1)
-  --rates LIST            nominal shear rates Omega R_i / gap, comma-separated (1/s, default 5,10,20,40)
+  --rates LIST            nominal shear rates: the turning wall's speed over the gap, comma-separated (1/s, default 5,10,20)
   --strain S              shear strain per rate; the second half is measured (default 3)
   --core-radius R         mean core radius (m, default 3e-3; uniform +-10 %)
   --gap G                 gap in mean particle diameters (default 6)
   --inner-radius RI       inner cylinder radius in mean diameters (default 12)
-  --height H              distance of the end plates in mean diameters (default 3)
+  --height H              distance of the end plates in mean diameters (default 2)
   --packing PHI           outer-sphere packing fraction at the start (default 0.55)
   --density RHO           particle density (kg/m^3, default 2000)
   --youngs E              Young's modulus of the particles (Pa, default 2e4)
   --regularisation M      Papanastasiou m (s; default 5 / the slowest contact shear rate)
+  --turn outer|inner      which cylinder turns (default outer: the centrifugal force then presses
+                          the grains onto the driving wall instead of pulling them off it)
   --no-compensation       contacts get the wanted tau0 and mu_p as they are
   --verbose               the pressing, relaxation and angular velocity profiles on stderr
   --threads T             threads (default 1)
   --seed S                packing seed (default 1)
 
-Output: one JSON object: rates (nominal), shear_rate and shear_stress (the measured local points
-used in the fit, 1/s and Pa), rate_of_point (the nominal rate of each point), yield_stress and
-plastic_viscosity (fitted), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
+Output: one JSON object: rates (nominal), shear_rate and shear_stress (measured, one point per
+rate whose gap interior flows: the shear rate across the interior and the stress at its mean
+radius, 1/s and Pa), rate_of_point (the nominal rate of each point), unyielded_rates (rates
+left out: part of the interior did not flow), yield_stress and plastic_viscosity (fitted to the
+interior's turning with the Reiner-Riwlin relation of a Bingham fluid), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
 plastic_viscosity_error (relative), contact_yield_stress, contact_plastic_viscosity,
 F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
 particle_steps_per_second.
@@ -99,7 +104,7 @@ struct grain {
 
 /// Builds the rheometer with paste parameters (tau0, mu_p) at the contacts.
 void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains, double tau0, double mu_p, double m,
-           double density, double youngs, wall_id& inner, wall_id& top, double top_height) {
+           double density, double youngs, wall_id& inner, wall_id& outer, wall_id& top, double top_height) {
     const auto grain_mat = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "paste grain"});
     const auto steel = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "steel"});
     // no dry friction: the liquid layer carries the shear (eq. 4)
@@ -114,7 +119,7 @@ void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains
     inner = s.add_wall(geometry::cylinder{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0), g.r_in * u::metres,
                                           geometry::cylinder::side::outside},
                        steel, {}, "inner cylinder");
-    s.add_wall(geometry::cylinder{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0), g.r_out * u::metres,
+    outer = s.add_wall(geometry::cylinder{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0), g.r_out * u::metres,
                                   geometry::cylinder::side::inside},
                steel, {}, "outer cylinder");
     const auto bottom = s.add_wall(geometry::plane{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0)}, steel, {}, "bottom");
@@ -126,7 +131,7 @@ void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains
         s.add_particle({u::xyz(p.x[0], p.x[1], p.x[2]) * u::metres, p.core * u::metres, grain_mat},
                        {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
     }
-    s.set_max_initial_overlap(0.4);
+    s.set_max_initial_overlap(0.6);
 }
 
 std::vector<double> parse_list(const std::string& t) {
@@ -208,13 +213,16 @@ structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_
 int main(int argc, char** argv) try {
     const examples::cli args(argc, argv, help,
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
-                              "height", "packing", "density", "youngs", "regularisation", "threads", "seed"},
+                              "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn"},
                              {"no-compensation", "verbose"});
     const bool verbose = args.has("verbose");
+    const std::string turning = args.text("turn", "outer");
+    if (turning != "outer" && turning != "inner") args.fail("--turn expects outer or inner, got '" + turning + "'");
+    const bool turn_outer = turning == "outer";
     const auto t_start = std::chrono::steady_clock::now();
     const double tau0 = check::non_negative("yield-stress", args.number("yield-stress", 20.0));
     const double mu_p = check::positive("plastic-viscosity", args.number("plastic-viscosity", 1.0));
-    const std::vector<double> rates = parse_list(args.text("rates", "5,10,20,40"));
+    const std::vector<double> rates = parse_list(args.text("rates", "5,10,20"));
     for (double q : rates) check::positive("rates", q);
     const double strain = check::positive("strain", args.number("strain", 3.0));
     const double rc = check::positive("core-radius", args.number("core-radius", 3e-3));
@@ -232,7 +240,7 @@ int main(int argc, char** argv) try {
     g.d_mean = 2 * rc * outer_ratio;
     g.r_in = check::positive("inner-radius", args.number("inner-radius", 12.0)) * g.d_mean;
     g.r_out = g.r_in + check::positive("gap", args.number("gap", 6.0)) * g.d_mean;
-    g.height = check::positive("height", args.number("height", 3.0)) * g.d_mean;
+    g.height = check::positive("height", args.number("height", 2.0)) * g.d_mean;
 
     // grains at random in the annulus (random sequential placement with overlaps allowed up to
     // a fraction, then pushed apart by the contacts while the suspension relaxes at rest)
@@ -269,8 +277,8 @@ int main(int argc, char** argv) try {
     double dt_elastic = 0;
     {
         rheo_scene relax;
-        wall_id inner{}, top{};
-        build(relax, g, grains, 0.0, 0.0, 1.0, density, youngs, inner, top, top0);
+        wall_id inner{}, outer{}, top{};
+        build(relax, g, grains, 0.0, 0.0, 1.0, density, youngs, inner, outer, top, top0);
         dt_elastic = relax.critical_time_step().value();
         relax.set_time_step(0.3 * dt_elastic * u::seconds);
         std::cerr << "relaxing " << grains.size() << " grains, dt " << relax.time_step() << " s\n";
@@ -306,8 +314,8 @@ int main(int argc, char** argv) try {
     const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
     // 2 shear at each rate in turn
     rheo_scene s;
-    wall_id inner{}, top{};
-    build(s, g, grains, tau0_c, mu_c, m_reg, density, youngs, inner, top, g.height);
+    wall_id inner{}, outer{}, top{};
+    build(s, g, grains, tau0_c, mu_c, m_reg, density, youngs, inner, outer, top, g.height);
     s.set_time_step(std::min(0.5 * dt_elastic, dt_viscous) * u::seconds, time_step_check::allow_unstable);
     const double dt = s.time_step();
     std::cerr << "shearing: contact tau0 " << tau0_c << " Pa, mu_p " << mu_c << " Pa s, m " << m_reg << " s, dt " << dt
@@ -315,12 +323,13 @@ int main(int argc, char** argv) try {
               << st.packing << "\n";
     const double gap = g.r_out - g.r_in;
     const int nbins = int(std::round(gap / g.d_mean));
-    std::vector<double> point_rate, point_gd, point_tau;
+    std::vector<double> point_rate, point_gd, point_tau, unyielded, rr_dw, rr_x, rr_l;
     std::size_t steps = 0;
     for (double rate : rates) {
+        // the nominal rate is the wall speed over the gap
         geometry::rigid_motion turn;
-        turn.angular_velocity = u::xyz(0.0, 0.0, rate * gap / g.r_in) * u::radians_per_second;
-        s.set_wall_motion(inner, turn);
+        turn.angular_velocity = u::xyz(0.0, 0.0, rate * gap / (turn_outer ? g.r_out : g.r_in)) * u::radians_per_second;
+        s.set_wall_motion(turn_outer ? outer : inner, turn);
         const std::size_t n = std::size_t(strain / rate / dt);
         s.run(n / 2);
         std::vector<double> w_sum(nbins, 0), rho_sum(nbins, 0), cnt(nbins, 0);
@@ -351,41 +360,63 @@ int main(int argc, char** argv) try {
         if (verbose)
             for (int b = 0; b < nbins; ++b)
                 std::cerr << "  bin " << b << " rho " << rho_sum[b] / cnt[b] << " omega " << w_sum[b] / cnt[b]
-                          << " (wall " << rate * gap / g.r_in << ")\n";
-        // points between neighbouring bins, leaving out the layer at each wall
-        for (int b = 1; b + 2 < nbins; ++b) {
-            const double w0 = w_sum[b] / cnt[b], w1 = w_sum[b + 1] / cnt[b + 1];
-            const double r0 = rho_sum[b] / cnt[b], r1 = rho_sum[b + 1] / cnt[b + 1];
+                          << "\n";
+        // one point per rate, over the interior of the gap (the layer at each wall left out):
+        // gammadot = rho domega/drho between the first and the last interior bin, at their mean
+        // radius, where tau = T / (2 pi rho^2 H). The gap is narrow (tau varies by
+        // (R_o / R_i)^2 across it), so this is the flow curve at that radius.
+        {
+            const int b0 = 1, b1 = nbins - 2;
+            const double w0 = w_sum[b0] / cnt[b0], w1 = w_sum[b1] / cnt[b1];
+            const double r0 = rho_sum[b0] / cnt[b0], r1 = rho_sum[b1] / cnt[b1];
             const double rho = 0.5 * (r0 + r1);
-            const double gd = -rho * (w1 - w0) / (r1 - r0);  // the inner cylinder turns faster
+            const double gd = std::abs(rho * (w1 - w0) / (r1 - r0));
             const double tau = torque / (2 * std::numbers::pi * rho * rho * g.height);
-            // where the suspension flows: a plug (gammadot ~ 0, tau below the yield stress) is not
-            // on the flow curve
-            if (gd > 0.2 * rate) {
+            // every interior bin pair must flow: a plug (gammadot ~ 0, tau below the yield
+            // stress) is not on the flow curve
+            bool flows = true;
+            for (int b = b0; b < b1; ++b) {
+                const double wa = w_sum[b] / cnt[b], wb = w_sum[b + 1] / cnt[b + 1];
+                const double ra = rho_sum[b] / cnt[b], rb = rho_sum[b + 1] / cnt[b + 1];
+                if (!(std::abs(0.5 * (ra + rb) * (wb - wa) / (rb - ra)) > 0.2 * gd)) flows = false;
+            }
+            if (flows) {
                 point_rate.push_back(rate);
                 point_gd.push_back(gd);
                 point_tau.push_back(tau);
+                // Reiner-Riwlin: a Bingham fluid between r0 and r1 turns by
+                //   omega(r1) - omega(r0) = T / (4 pi H mu_p) (1/r0^2 - 1/r1^2) - tau0 / mu_p ln(r1 / r0)
+                rr_dw.push_back(std::abs(w1 - w0));
+                rr_x.push_back(torque / (4 * std::numbers::pi * g.height) * (1 / (r0 * r0) - 1 / (r1 * r1)));
+                rr_l.push_back(std::log(r1 / r0));
+            } else {
+                unyielded.push_back(rate);
             }
         }
         std::cerr << "rate " << rate << " 1/s: torque " << torque << " N m, " << n << " steps\n";
     }
-    // least squares tau = tau0 + mu gammadot
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const double np = double(point_gd.size());
-    for (std::size_t k = 0; k < point_gd.size(); ++k) {
-        sx += point_gd[k];
-        sy += point_tau[k];
-        sxx += point_gd[k] * point_gd[k];
-        sxy += point_gd[k] * point_tau[k];
+    // least squares of the Reiner-Riwlin relation, linear in p = 1/mu_p and q = tau0/mu_p:
+    // delta omega = p X - q L
+    double xx = 0, xl = 0, ll = 0, xw = 0, lw = 0;
+    for (std::size_t k = 0; k < rr_dw.size(); ++k) {
+        xx += rr_x[k] * rr_x[k];
+        xl += rr_x[k] * rr_l[k];
+        ll += rr_l[k] * rr_l[k];
+        xw += rr_x[k] * rr_dw[k];
+        lw += rr_l[k] * rr_dw[k];
     }
-    const double mu_fit = (np * sxy - sx * sy) / (np * sxx - sx * sx);
-    const double tau_fit = (sy - mu_fit * sx) / np;
+    // normal equations [xx -xl; -xl ll] [p q] = [xw -lw]
+    const double det = xx * ll - xl * xl;
+    const double pp = (xw * ll - xl * lw) / det, qq = (xw * xl - xx * lw) / det;
+    const double mu_fit = rr_dw.size() >= 2 ? 1 / pp : std::numeric_limits<double>::quiet_NaN();
+    const double tau_fit = rr_dw.size() >= 2 ? qq / pp : std::numeric_limits<double>::quiet_NaN();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     examples::json_object out;
     out.add("rates", rates)
         .add("shear_rate", point_gd)
         .add("shear_stress", point_tau)
         .add("rate_of_point", point_rate)
+        .add("unyielded_rates", unyielded)
         .add("yield_stress", tau_fit)
         .add("plastic_viscosity", mu_fit)
         .add("wanted_yield_stress", tau0)

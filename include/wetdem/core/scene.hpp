@@ -1441,6 +1441,7 @@ private:
                       const auto& gamma) requires bridges {
         if (meshes_.empty()) return;
         const auto* id = store_.template data<field::id>();
+        [[maybe_unused]] const auto* st = store_.template data<field::moisture_state>();
         std::array<geometry::mesh_contact, geometry::mesh_contact_capacity> found;
         for (auto& w : meshes_) {
             const auto pose = w.pose(time_);
@@ -1449,6 +1450,21 @@ private:
             w.bridged_next.clear();
             for (std::size_t ci = 0; ci < w.candidates.size(); ++ci) {
                 const std::uint32_t i = w.candidates[ci];
+                if constexpr (suspensions)
+                    if (st[i] == std::uint8_t(liquid::state::suspension)) {
+                        // eq. (4) against the nearest feature the outer sphere overlaps (one
+                        // layer per (particle, mesh), as for the bridges)
+                        const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
+                        const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, double(r[i]), found), found.size());
+                        if (nc == 0) continue;
+                        std::size_t best = 0;
+                        for (std::size_t c = 1; c < nc; ++c)
+                            if (found[c].distance < found[best].distance) best = c;
+                        const Eigen::Vector3d cp = found[best].point.eigen();
+                        suspension_surface(i, vec3<double>(found[best].normal.eigen()), found[best].distance,
+                                           vec3<double>((vel.v + vel.w.cross(cp - vel.p)).eval()), vec3<double>(cp), vel.p, fw, tw);
+                        continue;
+                    }
                 if (!(L[i] > 0) || !can_bridge(i)) continue;
                 const double ri = double(r[i]), v = share(i);
                 const double rupture = bridge_.law.rupture_distance_wall(ri, v);
@@ -1529,19 +1545,28 @@ private:
     void suspension_wall(W& w, const Pose& pose, std::size_t i, const Eigen::Vector3d& c, Eigen::Vector3d& fw,
                          Eigen::Vector3d& tw) requires suspensions {
         const auto* x = store_.template data<field::position>();
+        const double dist = double(pose.distance(x[i]));
+        if (!(dist < double(store_.template data<field::radius>()[i]))) return;
+        const vec3<double> nrm = pose.normal(x[i]).template cast<double>();  // from the wall to i
+        const vec3<double> cp = x[i].template cast<double>() - dist * nrm;    // contact point on the wall
+        suspension_surface(i, nrm, dist, vec3<double>(w.motion.surface_velocity(cp.eigen(), time_)), cp, c, fw, tw);
+    }
+    /// The same against a surface point cp at distance dist from i's centre along the unit
+    /// normal nrm (from the surface to i), moving at v_surface: the force on i, the reaction into
+    /// fw and tw (about c).
+    void suspension_surface(std::size_t i, const vec3<double>& nrm, double dist, const vec3<double>& v_surface,
+                            const vec3<double>& cp, const Eigen::Vector3d& c, Eigen::Vector3d& fw,
+                            Eigen::Vector3d& tw) requires suspensions {
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
         const auto* core = store_.template data<field::core_radius>();
         const auto* type = store_.template data<field::liquid_type>();
         auto* f = store_.template data<field::force>();
-        const double dist = double(pose.distance(x[i])), ri = double(r[i]);
+        const double ri = double(r[i]);
         const double overlap = ri - dist;
         if (!(overlap > 0)) return;
         ++next_coordination_[i];
-        const vec3<double> nrm = pose.normal(x[i]).template cast<double>();  // from the wall to i
-        const vec3<double> xi = x[i].template cast<double>();
-        const vec3<double> cp = xi - dist * nrm;  // contact point on the wall
-        vec3<double> vrel = v[i].template cast<double>() - vec3<double>(w.motion.surface_velocity(cp.eigen(), time_));
+        vec3<double> vrel = v[i].template cast<double>() - v_surface;
         if constexpr (rotating) {
             const auto* om = store_.template data<field::angular_velocity>();
             vrel += cross(om[i].template cast<double>(), -dist * nrm);
