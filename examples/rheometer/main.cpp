@@ -1,11 +1,13 @@
 // rheometer: a virtual Couette rheometer for the suspension contacts (paper section 4.2, eq. 4).
 // Suspension particles (a solid core in a liquid film of cement paste) fill the gap between two
-// coaxial cylinders; the inner one turns, the outer one stands, and smooth end plates close the
-// gap (the liquid slips over them). In steady flow the torque T on the inner cylinder crosses
-// every cylinder of radius rho, so the shear stress there is tau(rho) = T / (2 pi rho^2 H); the
-// local shear rate comes from the particles' angular velocity profile, gammadot = rho domega/drho.
-// A straight-line fit of tau over gammadot where the suspension flows gives the yield stress and
-// the plastic viscosity of the simulated material.
+// coaxial cylinders; the outer one turns (--turn inner: the inner one), the other stands, and
+// smooth end plates close the gap (the liquid slips over them). In steady flow the torque T on
+// a cylinder crosses every cylinder of radius rho, so the shear stress there is
+// tau(rho) = T / (2 pi rho^2 H). The particles' angular velocity in radial bins gives how much
+// the interior of the gap (the layer at each wall left out) turns; a Bingham fluid between r0
+// and r1 turns by T / (4 pi H mu_p) (1/r0^2 - 1/r1^2) - (tau0 / mu_p) ln(r1 / r0) (Reiner and
+// Riwlin), so a fit over the rates gives the yield stress and plastic viscosity of the
+// simulated material.
 //
 // The compensation (the paper's "compensational" Bingham model, Figure 10). Eq. (4) takes the
 // contact's shear rate over the liquid layer h between the cores, and its force through Rumpf's
