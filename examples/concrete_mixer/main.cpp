@@ -29,6 +29,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "../common/cli.hpp"
+#include "../common/resume.hpp"
 #include "concrete_mixer.hpp"
 
 namespace {
@@ -171,17 +172,12 @@ int main(int argc, char** argv) {
             std::uint64_t csv_bytes = 0;
             rd(saved, t_start, next_frame, dry_sum, dry_n, moist_peak, power_t, power_w, frame_times, csv_bytes);
             rd.expect_end();
-            const char* names[] = {"--scale", "--gravel-radius", "--cement-radius", "--fill", "--rpm", "--water", "--t-dry",
-                                   "--t-water", "--permeability", "--exchange", "--suspension-saturation", "--bond-scale",
-                                   "--droplet-radius"};
-            for (std::size_t k = 0; k < options.size(); ++k)
-                if (saved.size() != options.size() || saved[k] != options[k])
-                    throw invalid_parameter(names[k], options[k], "the value of the run in " + *resume);
+            examples::check_saved_options({"--scale", "--gravel-radius", "--cement-radius", "--fill", "--rpm", "--water",
+                                           "--t-dry", "--t-water", "--permeability", "--exchange",
+                                           "--suspension-saturation", "--bond-scale", "--droplet-radius"},
+                                          options, saved, *resume);
             series.continue_from(frame_times);
-            if (!std::filesystem::exists(csv_path) || std::filesystem::file_size(csv_path) < csv_bytes)
-                throw file_error(csv_path.string(), "missing or shorter than at the checkpoint: resume with the same --out");
-            std::filesystem::resize_file(csv_path, csv_bytes);
-            csv.open(csv_path, std::ios::app);
+            examples::reopen_csv_at(csv, csv_path, csv_bytes);
         } else {
             csv.open(csv_path, std::ios::trunc);
             csv << "t,t_after_water,power_W,relative_power,torque_z_Nm,pan_torque_z_Nm,moist_fraction,suspension_fraction,"

@@ -29,6 +29,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "../common/cli.hpp"
+#include "../common/resume.hpp"
 #include "mortar_mixer.hpp"
 
 namespace {
@@ -186,21 +187,10 @@ int main(int argc, char** argv) {
             std::uint64_t csv_bytes = 0;
             rd(r0, fill0, water0, power_sum, power_n, next_frame, sim_mix_start, frame_times, csv_bytes);
             rd.expect_end();
-            auto same = [&](const char* name, double given, double saved) {
-                if (given != saved)
-                    throw invalid_parameter(name, given, "{" + std::to_string(saved) + "}: the value of the run in " + *resume);
-            };
-            same("--radius", r, r0);
-            same("--fill", fill, fill0);
-            same("--water", water_fraction, water0);
+            examples::check_saved_options({"--radius", "--fill", "--water"}, {r, fill, water_fraction}, {r0, fill0, water0},
+                                          *resume);
             series.continue_from(frame_times);
-            // continue the CSV where the checkpoint was taken (rows a run wrote after it are dropped)
-            if (!std::filesystem::exists(csv_path) || std::filesystem::file_size(csv_path) < csv_bytes)
-                throw file_error(csv_path.string(), "missing or shorter than the " + std::to_string(csv_bytes) +
-                                                        " bytes it held at the checkpoint: resume with the same --out");
-            std::filesystem::resize_file(csv_path, csv_bytes);
-            csv.open(csv_path, std::ios::app);
-            if (!csv) throw file_error(csv_path.string(), "cannot open for appending");
+            examples::reopen_csv_at(csv, csv_path, csv_bytes);
         } else {
             csv.open(csv_path, std::ios::trunc);
             if (!csv) throw file_error(csv_path.string(), "cannot open for writing");

@@ -573,6 +573,9 @@ public:
                 s << " of " << mesh.triangle_count() << " triangles, geometry hash " << std::hex << h;
                 v += s.str();
             }
+            if ((ref.k == kind::plane && planes_[ref.index].liquid_slip) ||
+                (ref.k == kind::cylinder && cylinders_[ref.index].liquid_slip))
+                v += ", liquid slips";
             add("wall " + std::to_string(w), v);
         }
         if constexpr (wet) {
