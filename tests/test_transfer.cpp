@@ -613,6 +613,42 @@ TEST_CASE("stress: wet laws at the edges of their range create no energy and no 
         }
         CHECK_FALSE(rising);  // the viscous law only dissipates at the scene's step
     }
+    SUBCASE("a very viscous paste sliding fast on a fixed wall, at the scene's own stability limit") {
+        susp s;
+        const auto cement = s.add_material({3150.0 * u::kilograms_per_cubic_metre, 5e6 * u::pascals, 0.3, "cement"});
+        s.set_default_interaction({.restitution = 1.0, .friction = 0.0});
+        auto model = liquid::water_cement_model();
+        model.types[1].yield_stress = 500.0 * u::pascals;
+        model.types[1].plastic_viscosity = 50.0 * u::pascal_seconds;
+        s.set_liquids(model);
+        s.set_absorption(cement, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+        s.set_suspension({.regularisation = 0.2 * u::seconds, .min_layer = 1e-6 * u::metres});
+        const double rc = 0.5e-3, cap = liquid::cement_example().of_particle(rc, 1e-5);
+        const double ro = std::cbrt(rc * rc * rc + 3 * cap / (4 * std::numbers::pi));
+        s.add_wall(geometry::plane{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0)}, cement);
+        s.set_gravity(u::xyz(0.0, 0.0, -9.81) * u::metres_per_second_squared);  // keeps it on the wall
+        s.add_particle({u::xyz(0.0, 0.0, ro - 1e-6) * u::metres, rc * u::metres, cement, u::xyz(5.0, 0.0, 0.0) * u::metres_per_second},
+                       {cap * u::cubic_metres, {0.5, 0.5}, 1e-5 * u::metres});
+        s.set_time_step(0.9 * s.critical_time_step());
+        auto energy = [&] {
+            return s.kinetic_energy().value() + s.rotational_energy().value() + s.elastic_energy().value() +
+                   s.potential_energy().value();
+        };
+        s.run(1);
+        double e_last = energy();
+        bool rising = false;
+        for (int k = 0; k < 2000; ++k) {
+            s.run(5);
+            const double e = energy();
+            REQUIRE(std::isfinite(e));
+            if (e > e_last + 1e-9 * std::abs(e_last) + 1e-15) rising = true;
+            e_last = e;
+        }
+        const double vx = s.particles().column<field::velocity>()[0][0];
+        MESSAGE("sliding speed 5 m/s -> " << vx << " m/s over " << s.steps() << " steps");
+        CHECK(vx < 4.0);      // the layer on the wall acted (frictionless, it would keep 5 m/s)
+        CHECK_FALSE(rising);  // a fixed wall's Bingham layer only dissipates
+    }
     SUBCASE("tiny films and bridges at the rupture distance stay finite") {
         bridge_setup b;
         // a film of 1e-20 m^3 (V* = 1e-11, far below Mikami's fit range) and one at 1e-9
