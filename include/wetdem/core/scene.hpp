@@ -308,13 +308,14 @@ public:
 
     /// An analytic wall over which the suspension's liquid slips freely: it keeps its dry
     /// (normal, friction) contact with suspension particles but no Bingham layer of eq. (4) (the
-    /// default: the layer sticks to every analytic wall). For the end plates of a rheometer.
+    /// default: the layer sticks to every wall, meshes included). For the end plates of a
+    /// rheometer. Planes and cylinders only.
     void set_liquid_slip(wall_id w, bool slip = true) requires suspensions {
         const auto& ref = walls_.at(w.value);
         if (ref.k == kind::plane) planes_[ref.index].liquid_slip = slip;
         else if (ref.k == kind::cylinder) cylinders_[ref.index].liquid_slip = slip;
         else throw invalid_parameter("set_liquid_slip: wall " + ref.name, double(w.value),
-                                     "a plane or cylinder (mesh walls have no Bingham layer)");
+                                     "a plane or cylinder (a mesh's layer cannot slip)");
     }
 
     /// A triangle-mesh wall (geometry/mesh.hpp) in its pose at t = now, moving rigidly. Face,
