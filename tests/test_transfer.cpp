@@ -464,17 +464,29 @@ TEST_CASE("bridges: a moist grain lifted off a mesh wall feels the same bridge a
 }
 
 // ---------------------------------------------------------------- suspension (eq. 4)
+/// A suspension scene for cement grains (core 0.5 mm) in films of cement paste at capacity, with
+/// no dry friction (the tangential force is the Bingham law's only), m = 0.5 s, h_min = 10 um.
+struct paste_setup {
+    scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension> s;
+    material_id cement = s.add_material({3150.0 * u::kilograms_per_cubic_metre, 5e6 * u::pascals, 0.3, "cement"});
+    static constexpr double rc = 0.5e-3;
+    double cap = liquid::cement_example().of_particle(rc, 1e-5);
+    double ro = std::cbrt(rc * rc * rc + 3 * cap / (4 * std::numbers::pi));  ///< core + film
+    transfer::initial_liquid<2> paste{cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres};
+    paste_setup() {
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.0});
+        s.set_liquids(liquid::water_cement_model());
+        s.set_absorption(cement, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+        s.set_suspension({.regularisation = 0.5 * u::seconds, .min_layer = 1e-5 * u::metres});
+    }
+};
+
 TEST_CASE("suspension: two suspension particles sliding past each other feel the Bingham force of eq. (4)") {
-    using susp = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension>;
-    susp s;
-    const auto cement = s.add_material({3150.0 * u::kilograms_per_cubic_metre, 5e6 * u::pascals, 0.3, "cement"});
-    s.set_default_interaction({.restitution = 0.5, .friction = 0.0});  // tangential force: Bingham only
-    s.set_liquids(liquid::water_cement_model());
-    s.set_absorption(cement, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
-    s.set_suspension({.regularisation = 0.5 * u::seconds, .min_layer = 1e-5 * u::metres});
-    const double rc = 0.5e-3, cap = liquid::cement_example().of_particle(rc, 1e-5);
-    const double ro = std::cbrt(rc * rc * rc + 3 * cap / (4 * std::numbers::pi));
-    const transfer::initial_liquid<2> paste{cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres};
+    paste_setup b;
+    auto& s = b.s;
+    const auto cement = b.cement;
+    const double rc = b.rc, ro = b.ro;
+    const auto paste = b.paste;
     s.add_particle({u::xyz(0.0, 0.0, 0.0) * u::metres, rc * u::metres, cement, u::xyz(0.0, 0.01, 0.0) * u::metres_per_second}, paste);
     s.add_particle({u::xyz(2 * ro - 0.02e-3, 0.0, 0.0) * u::metres, rc * u::metres, cement}, paste);
     s.set_time_step(0.5 * s.critical_time_step());
@@ -514,16 +526,11 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
 }
 
 TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its film; a liquid-slip wall none") {
-    using susp = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet_contact::bridges_and_suspension>;
     auto run = [](bool slip, bool moving_wall, bool mesh = false) {
-        susp s;
-        const auto cement = s.add_material({3150.0 * u::kilograms_per_cubic_metre, 5e6 * u::pascals, 0.3, "cement"});
-        s.set_default_interaction({.restitution = 0.5, .friction = 0.0});  // tangential force: Bingham only
-        s.set_liquids(liquid::water_cement_model());
-        s.set_absorption(cement, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
-        s.set_suspension({.regularisation = 0.5 * u::seconds, .min_layer = 1e-5 * u::metres});
-        const double rc = 0.5e-3, cap = liquid::cement_example().of_particle(rc, 1e-5);
-        const double ro = std::cbrt(rc * rc * rc + 3 * cap / (4 * std::numbers::pi));
+        paste_setup b;
+        auto& s = b.s;
+        const auto cement = b.cement;
+        const double rc = b.rc, ro = b.ro;
         geometry::rigid_motion slide;
         if (moving_wall) slide.velocity = u::xyz(-0.02, 0.0, 0.0) * u::metres_per_second;
         // the floor z = 0: a plane, or a square of two triangles
@@ -534,7 +541,7 @@ TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its fi
         if (slip) s.set_liquid_slip(floor);
         const auto v0 = moving_wall ? u::xyz(0.0, 0.0, 0.0) : u::xyz(0.02, 0.0, 0.0);
         s.add_particle({u::xyz(0.0, 0.0, ro - 0.02e-3) * u::metres, rc * u::metres, cement, v0 * u::metres_per_second},
-                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
+                       b.paste);
         s.set_time_step(0.5 * s.critical_time_step());
         s.step();
         REQUIRE(s.moisture_state(0) == liquid::state::suspension);
