@@ -250,7 +250,6 @@ int main(int argc, char** argv) try {
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     const double V = std::numbers::pi * (g.r_out * g.r_out - g.r_in * g.r_in) * g.height;
     std::vector<grain> grains;
-    double vol = 0;
     const double mean_cube = rc * rc * rc * (1 + 0.01);  // <c^3> of c uniform in rc (1 +- 0.1)
     const std::size_t want = std::size_t(packing * V / (4.0 / 3.0 * std::numbers::pi * mean_cube * std::pow(outer_ratio, 3)));
     // a loose simple-cubic lattice (no overlaps) in a taller cell; the top plate then presses
@@ -262,12 +261,10 @@ int main(int argc, char** argv) try {
         for (double x = -g.r_out; x <= g.r_out && grains.size() < want; x += a)
             for (double y = -g.r_out; y <= g.r_out && grains.size() < want; y += a) {
                 const double core = rc * (0.9 + 0.2 * uni(rng));
-                const double ro = core * outer_ratio;
                 const Eigen::Vector3d p(x + 0.02 * a * (uni(rng) - 0.5), y + 0.02 * a * (uni(rng) - 0.5), (iz + 0.5) * a);
                 const double rho = std::hypot(p[0], p[1]);
                 if (rho < g.r_in + 0.5 * a || rho > g.r_out - 0.5 * a) continue;
                 grains.push_back({p, core});
-                vol += 4.0 / 3.0 * std::numbers::pi * std::pow(ro, 3);
             }
     }
 
@@ -442,7 +439,6 @@ int main(int argc, char** argv) try {
         .add("seconds", seconds)
         .add("particle_steps_per_second", double(steps) * double(s.particles().size()) / seconds);
     std::cout << out.str() << "\n";
-    (void)vol;
     return 0;
 } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
