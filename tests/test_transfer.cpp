@@ -176,12 +176,64 @@ TEST_CASE("transfer: a grain that grows into a neighbour touches it without movi
     w.s.run(2);
     const auto il = *w.s.index_of(left);
     CHECK(w.s.size() == 3);  // no removal (which would rebuild the lists anyway)
-    CHECK(double(w.s.particles().column<field::radius>()[il]) ==
-          doctest::Approx(std::cbrt(1e-9 + 3 * 5e-10 / (4 * std::numbers::pi))).epsilon(1e-4).scale(0));
+    const double target = std::cbrt(1e-9 + 3 * 5e-10 / (4 * std::numbers::pi));
+    CHECK(double(w.s.particles().column<field::target_radius>()[il]) == doctest::Approx(target).epsilon(1e-4).scale(0));
+    // the sphere follows the film at film_growth_speed (0.05 m/s): 0.038 mm in ~100 steps
+    w.s.run(std::size_t(std::ceil((target - 1e-3) / (0.05 * w.s.time_step()))) + 10);
+    CHECK(double(w.s.particles().column<field::radius>()[*w.s.index_of(left)]) ==
+          doctest::Approx(target).epsilon(1e-4).scale(0));
     w.s.run(500);
     const auto ir = *w.s.index_of(right);
     MESSAGE("right grain pushed to " << w.s.particles().column<field::velocity>()[ir][0] << " m/s");
     CHECK(w.s.particles().column<field::velocity>()[ir][0] > 1e-3);  // the contact was found and pushed it
+}
+
+TEST_CASE("transfer: a film grows at film_growth_speed; a grain wetted in contact does not launch its neighbour") {
+    // Two 1 mm gravel grains touching at rest in zero gravity; a water particle touching the left
+    // one gives it 5e-10 m^3 at first contact (film 0.038 mm). If the sphere jumped to its new
+    // radius, the pair would overlap by 0.038 mm at once and the stored Hertz energy would push
+    // them apart. Growing at speed v_g, the contact closes as if the grains approached at v_g: in
+    // the frame of the growing surface (inertial while it grows steadily) the neighbour's speed is
+    // at most v_g, so in the lab at most 2 v_g, damping only lowering it.
+    auto run = [](double speed, double& v_right, double& grown_per_step, double& elastic) {
+        transfer::parameters p;
+        p.adhesion_volume = 5e-10 * u::cubic_metres;
+        p.film_growth_speed = speed * u::metres_per_second;
+        wet_setup w(p);
+        const auto left = w.grain(0, 0, 0), right = w.grain(2.0e-3, 0, 0);
+        w.drop(-1.6e-3 + 1e-7, 0, 0, 0.6e-3);
+        w.s.set_time_step(0.2 * w.s.critical_time_step());
+        const double dt = w.s.time_step();
+        w.s.run(1);
+        const auto& r = w.s.particles().column<field::radius>();
+        const double r1 = double(r[*w.s.index_of(left)]);
+        w.s.run(1);
+        grown_per_step = (double(r[*w.s.index_of(left)]) - r1) / dt;
+        // the Hertz energy a jump to the target radius stores in the grain-grain contact (the
+        // water particle, 500 times softer, stores less than 1e-3 of it): (8/15) E* sqrt(R*) d^2.5
+        const double d = double(w.s.particles().column<field::target_radius>()[*w.s.index_of(left)]) - 1e-3;
+        const double e_star = 5e7 / (2 * (1 - 0.25 * 0.25));
+        elastic = 8.0 / 15.0 * e_star * std::sqrt(0.5e-3) * std::pow(d, 2.5);
+        v_right = 0;
+        for (int k = 0; k < 400; ++k) {
+            w.s.run(10);
+            v_right = std::max(v_right, w.s.particles().column<field::velocity>()[*w.s.index_of(right)].norm());
+        }
+        CHECK(w.s.size() == 3);
+    };
+    const double vg = 0.05;
+    double v_slow = 0, v_fast = 0, per_step = 0, per_step_fast = 0, e_el = 0, e_fast = 0;
+    run(vg, v_slow, per_step, e_el);
+    run(1e6, v_fast, per_step_fast, e_fast);
+    MESSAGE("neighbour speed: growing at 0.05 m/s " << v_slow << " m/s, at once " << v_fast << " m/s; film "
+                                                    << per_step << " m/s");
+    CHECK(per_step == doctest::Approx(vg).epsilon(1e-6));  // dr/dt = v_g while below the target
+    CHECK(v_slow > 0);                                      // it is pushed,
+    CHECK(v_slow <= 2 * vg);                                // at most at twice the growth speed
+    // at once: faster, bounded by the stored energy going into the right grain alone
+    const double m = 2650 * 4.0 / 3.0 * std::numbers::pi * 1e-9;
+    CHECK(v_fast > 2 * vg);
+    CHECK(v_fast <= std::sqrt(2 * e_fast / m));
 }
 
 TEST_CASE("transfer: bad input is an error that names the value") {
@@ -208,6 +260,9 @@ TEST_CASE("transfer: bad input is an error that names the value") {
     transfer::parameters p;
     p.dissolve_fraction = 1.5;
     CHECK(error_of([&] { transfer::validate(p); }).find("dissolve_fraction") != std::string::npos);
+    p.dissolve_fraction = 0.1;
+    p.film_growth_speed = 0.0 * metres_per_second;
+    CHECK(error_of([&] { transfer::validate(p); }).find("film_growth_speed") != std::string::npos);
     wet_setup w;
     transfer::injector<2> in;
     in.region_hi = xyz(1.0, 1.0, 1.0) * metres;

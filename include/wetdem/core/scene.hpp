@@ -471,11 +471,17 @@ public:
             bridge_forces();
             lap(phase_.bridges);
         }
-        if constexpr (wet)
+        if constexpr (wet) {
+            if (wet_.growing()) {
+                // receivers' spheres follow their thickening films (transfer::parameters::film_growth_speed)
+                const double g = wet_.grow_films(store_, double(dt));
+                if constexpr (!tracks_growth) growth_ += g;
+            }
             if (wet_.wants_pass(steps_)) {
                 transfer_pass();
-                lap(phase_.transfer);
             }
+            lap(phase_.transfer);
+        }
         finish_deferred_ = !finish;
         if (finish) integrator::finish(store_, dt);
         lap(phase_.integrate);

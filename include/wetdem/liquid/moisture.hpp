@@ -40,11 +40,19 @@ WETDEM_SCALAR_FIELD(liquid_type, std::uint8_t);
 WETDEM_SCALAR_FIELD(droplet_volume, T);
 /// The moisture state (liquid::state), for output and contact selection.
 WETDEM_SCALAR_FIELD(moisture_state, std::uint8_t);
+/// Outer radius the particle's core and liquid give, (core^3 + 3 L / 4 pi)^(1/3); `radius`
+/// grows towards it at most at `film_growth_speed` (it shrinks at once). Internal.
+struct target_radius {
+    template <class T>
+    using type = T;
+    static constexpr const char* name = "target_radius";
+    static constexpr bool output = false;
+};
 
 template <std::size_t K>
 using moisture =
     meta::type_list<liquid<K>, liquid_volume, core_radius, grain_radius, penetration_depth, capacity, wetted,
-                    liquid_type, droplet_volume, moisture_state>;
+                    liquid_type, droplet_volume, moisture_state, target_radius>;
 
 }  // namespace wetdem::field
 

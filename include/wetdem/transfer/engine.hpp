@@ -338,7 +338,7 @@ public:
         for (std::size_t i = 0; i < n; ++i) {
             if (!touched_[i]) continue;
             const double r_old = double(r[i]);
-            refresh(s, i, true);
+            refresh(s, i, true, true);
             res.growth = std::max(res.growth, double(r[i]) - r_old);
         }
         (void)wetted;
@@ -388,10 +388,11 @@ public:
 
     double volume_of(const quanta& a) const noexcept { return double(total(a)) * p_.quantum; }
 
-    /// Derived columns of particle i from its quanta: liquid volume, radius, mass, inertia,
-    /// type, state. With `conserve`, the velocity follows from the momentum collected in dp_/dm_.
+    /// Derived columns of particle i from its quanta: liquid volume, target radius, mass,
+    /// inertia, type, state; the radius too, unless `gradual` and it grows (grow_films() moves
+    /// it then). With `conserve`, the velocity follows from the momentum collected in dp_/dm_.
     template <class Store>
-    void refresh(Store& s, std::size_t i, bool conserve = false) {
+    void refresh(Store& s, std::size_t i, bool conserve = false, bool gradual = false) {
         const auto& q = s.template column<field::liquid<K>>()[i];
         const double core = double(s.template column<field::core_radius>()[i]);
         const double Lv = volume_of(q);
@@ -415,7 +416,12 @@ public:
             if constexpr (Store::template has<field::inv_inertia>)
                 s.template column<field::inv_inertia>()[i] = Real(1.0 / (0.4 * m_new * r_new * r_new));
         }
-        s.template column<field::radius>()[i] = Real(r_new);
+        s.template column<field::target_radius>()[i] = Real(r_new);
+        auto& r_now = s.template column<field::radius>()[i];
+        if (gradual && Real(r_new) > r_now)
+            growing_ = true;
+        else
+            r_now = Real(r_new);
         std::array<double, K> f{};
         if (Lv > 0)
             for (std::size_t c = 0; c < K; ++c) f[c] = double(q[c]) * p_.quantum / Lv;
@@ -428,7 +434,31 @@ public:
             p_.fine_grain, p_.suspension_saturation, p_.quantum));
     }
 
+    /// Whether a particle's radius may still be below its target radius.
+    bool growing() const noexcept { return growing_; }
+
+    /// One step of film growth: every radius below its target grows by film_growth_speed * dt
+    /// (at most to the target). Returns the largest increase (the Verlet bound of the scene).
+    template <class Store>
+    double grow_films(Store& s, double dt) {
+        auto* r = s.template data<field::radius>();
+        const auto* target = s.template data<field::target_radius>();
+        const Real step = Real(p_.film_growth_speed * dt);
+        Real largest = 0;
+        bool still = false;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            if (!(r[i] < target[i])) continue;
+            const Real next = std::min(target[i], r[i] + step);
+            largest = std::max(largest, next - r[i]);
+            r[i] = next;
+            still = still || next < target[i];
+        }
+        growing_ = still;
+        return double(largest);
+    }
+
 private:
+    bool growing_ = true;  ///< true until a scan finds no radius below its target (also after a restart)
     struct proposal {
         std::size_t g, r;
         double flow, exchange, new_penetration;

@@ -43,12 +43,17 @@ struct parameters {
     /// rest to the particle it gives to most and is removed.
     double dissolve_fraction = 0.1;
     units::liquid_volume quantum{1e-21 * units::cubic_metres};  ///< unit of the integer liquid store
+    /// Fastest growth of a receiver's outer radius as its film thickens: the liquid (volume, mass)
+    /// moves at once, the sphere follows at this speed. A radius that jumped would overlap every
+    /// neighbour in a packed bed by the jump at once and launch them with the stored elastic
+    /// energy; growing at this speed it pushes them as a contact closing this slowly would.
+    units::velocity film_growth_speed{0.05 * units::metres_per_second};
 };
 
 /// Parameters in SI, validated.
 struct parameters_si {
     double s0, adhesion_volume, exchange_fraction, reference_shear_rate, equalisation_rate, fine_grain,
-        suspension_saturation, dissolve_fraction, quantum;
+        suspension_saturation, dissolve_fraction, quantum, film_growth_speed;
 };
 
 inline parameters_si validate(const parameters& p) {
@@ -62,6 +67,7 @@ inline parameters_si validate(const parameters& p) {
     s.suspension_saturation = check::positive("suspension_saturation", p.suspension_saturation);
     s.dissolve_fraction = check::open_interval("dissolve_fraction", p.dissolve_fraction, 0.0, 1.0, "(0, 1)");
     s.quantum = check::positive("quantum", p.quantum.si());
+    s.film_growth_speed = check::positive("film_growth_speed", p.film_growth_speed.value());
     return s;
 }
 
