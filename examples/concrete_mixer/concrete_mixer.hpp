@@ -161,7 +161,11 @@ inline void build(mixer& m, const options& o) {
         s.add_injector(in);
     }
 
-    s.set_time_step(0.3 * s.critical_time_step());
+    // 0.2 of the Rayleigh step (the scene's limit), not 0.3: at 0.3 a moist grain on the pan
+    // floor with several contacts spun up (700 rad/s) with contact forces alternating each step,
+    // the signature of an unstable explicit step (the rotation and the neighbours raise the
+    // tangential mode above the one-contact frequency the Rayleigh time stands for)
+    s.set_time_step(0.2 * s.critical_time_step());
     s.neighbour_search().set_skin((o.skin > 0 ? o.skin : rc) * u::metres);
 }
 
