@@ -536,6 +536,62 @@ struct paste_setup {
     }
 };
 
+TEST_CASE("threads: the threaded bridge and suspension pass gives the serial result to round-off") {
+    // a touching lattice of planes of moist grains (just below their capacity: bridges) and of
+    // paste particles (at capacity: suspensions), random velocities, serial and on 2 threads
+    struct outcome {
+        std::vector<vec3<double>> x, v;
+        std::size_t bridges = 0, suspension_pairs = 0;
+    };
+    auto final_state = [](int threads) {
+        paste_setup b;
+        auto& s = b.s;
+        const transfer::initial_liquid<2> moist{0.999 * b.cap * u::cubic_metres, {1.0, 0.0}, 1e-5 * u::metres};
+        std::uint32_t seed = 7;
+        auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0 - 0.5; };
+        const double a = 1.999 * b.ro;  // outer spheres just touching: bridges and suspension pairs at once
+        for (int i = 0; i < 7; ++i)
+            for (int j = 0; j < 7; ++j)
+                for (int k = 0; k < 7; ++k) {
+                    const auto v = u::xyz(0.1 * rnd(), 0.1 * rnd(), 0.1 * rnd()) * u::metres_per_second;
+                    s.add_particle({u::xyz(i * a, j * a, b.ro + k * a) * u::metres, b.rc * u::metres, b.cement, v},
+                                   i % 2 == 0 ? b.paste : moist);
+                }
+        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, b.cement);
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_time_step(0.5 * s.critical_time_step());
+        set_threads(threads);
+        const std::size_t keep = parallel_min_particles;
+        parallel_min_particles = 0;  // thread even this small scene
+        s.run(1500);
+        parallel_min_particles = keep;
+        set_threads(1);
+        outcome o;
+        for (const auto& p : s.particles().column<field::position>()) o.x.push_back(p.template cast<double>());
+        for (const auto& p : s.particles().column<field::velocity>()) o.v.push_back(p.template cast<double>());
+        o.bridges = s.bridge_count();
+        o.suspension_pairs = s.suspension_contact_count();
+        return o;
+    };
+    const auto one = final_state(1);
+    const auto two = final_state(2);
+    double worst = 0, worst_v = 0, vmax = 0;
+    for (std::size_t i = 0; i < one.x.size(); ++i) {
+        worst = std::max(worst, (one.x[i] - two.x[i]).norm());
+        worst_v = std::max(worst_v, (one.v[i] - two.v[i]).norm());
+        vmax = std::max(vmax, one.v[i].norm());
+    }
+    MESSAGE("1 vs 2 threads: largest position difference " << worst << " m, velocity " << worst_v << " m/s (of "
+                                                          << vmax << "); " << one.bridges << " bridges, "
+                                                          << one.suspension_pairs << " suspension pairs");
+    CHECK(one.bridges > 50);  // the pass had work of both kinds
+    CHECK(one.suspension_pairs > 20);
+    CHECK(two.bridges == one.bridges);
+    CHECK(two.suspension_pairs == one.suspension_pairs);
+    CHECK(worst < 1e-9);
+    CHECK(worst_v < 1e-12 * vmax);  // round-off (dropping the deferred shares gives 7e-3 of vmax)
+}
+
 TEST_CASE("suspension: two suspension particles sliding past each other feel the Bingham force of eq. (4)") {
     paste_setup b;
     auto& s = b.s;

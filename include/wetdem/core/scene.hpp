@@ -1308,9 +1308,22 @@ private:
         return range;
     }
 
+    /// What a bridge or suspension pair adds to its partner j: force, torque, a bridge and an
+    /// outer-sphere contact to count. A thread applies it at once when it owns j, else after
+    /// the barrier (bridge_forces()).
+    struct partner_share {
+        std::uint32_t j;
+        vec3<real> f, tau;
+        std::uint8_t bridge, touch;
+    };
+
     /// Bridge forces (eq. 3) after the dry contact forces: formed at contact between two solid
     /// particles of which one holds liquid and neither is a suspension, kept until the gap exceeds
     /// the rupture distance; a particle's bridges share `bridge_share` of its liquid evenly.
+    /// The pairs run on the threads as the contact forces do (each owns a contiguous range of
+    /// rows holding an equal share of the list entries; shares for partners beyond it are
+    /// applied by their owner after a barrier: no atomics, a fixed order per thread count); the
+    /// wall and mesh bridges follow, serial.
     void bridge_forces() requires bridges {
         const std::size_t n = store_.size();
         const auto* x = store_.template data<field::position>();
@@ -1335,66 +1348,33 @@ private:
             return L[i] > 0 ? bridge_.share * double(L[i]) / double(std::max<std::uint32_t>(1, bridge_count_[i])) : 0.0;
         };
         auto gamma = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].surface_tension; };
-        [[maybe_unused]] auto viscosity = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].viscosity; };
         const auto& row = pairs_.topo.row;
-        const auto& partner = pairs_.topo.partner;
-        for (std::size_t i = 0; i + 1 < row.size(); ++i)
-            for (auto k = row[i]; k < row[i + 1]; ++k) {
-                const std::size_t j = partner[k];
-                auto& b = pairs_.bridged[k];
-                if constexpr (suspensions)
-                    if (st[i] == std::uint8_t(liquid::state::suspension) &&
-                        st[j] == std::uint8_t(liquid::state::suspension)) {
-                        b = 0;
-                        suspension_pair(i, j);
-                        continue;
-                    }
-                if (!(L[i] > 0 || L[j] > 0) || !can_bridge(i) || !can_bridge(j)) {
-                    b = 0;
-                    continue;
-                }
-                const vec3<real> d = x[j] - x[i];
-                const double dist = double(d.norm()), gap = dist - double(r[i] + r[j]);
-                if (gap <= 0) b = 1;
-                if (!b) continue;
-                const double v = share(i) + share(j);
-                if (!(gap < bridge_.law.rupture_distance(double(r[i]), double(r[j]), v))) {
-                    b = 0;
-                    continue;
-                }
-                // gamma of the liquids at the contact: the mean of the two (a dry side has none)
-                const double g = L[i] > 0 && L[j] > 0 ? 0.5 * (gamma(i) + gamma(j)) : (L[i] > 0 ? gamma(i) : gamma(j));
-                const double F = g * bridge_.law.force(double(r[i]), double(r[j]), gap, v);
-                vec3<real> fij = real(F / dist) * d;  // on i, towards j
-                if constexpr (lubricated) {
-                    // the liquid's viscous resistance to the surfaces' relative motion
-                    const auto* v = store_.template data<field::velocity>();
-                    const vec3<double> nrm = (d / real(dist)).template cast<double>();
-                    vec3<double> vrel = (v[i] - v[j]).template cast<double>();
-                    if constexpr (rotating) {
-                        const auto* w = store_.template data<field::angular_velocity>();
-                        vrel += cross(w[i].template cast<double>(), double(r[i]) * nrm) +
-                                cross(w[j].template cast<double>(), double(r[j]) * nrm);
-                    }
-                    const double vn = dot(vrel, nrm);
-                    const vec3<double> vt = vrel - vn * nrm;
-                    const double rs = double(r[i]) * double(r[j]) / double(r[i] + r[j]);
-                    const double eta = L[i] > 0 && L[j] > 0 ? 0.5 * (viscosity(i) + viscosity(j)) : (L[i] > 0 ? viscosity(i) : viscosity(j));
-                    const auto [cn, ct] = wet_contact::lubrication(eta, rs, gap, bridge_.min_gap_ratio);
-                    const vec3<double> fv = -(cn * vn) * nrm - ct * vt;  // on i
-                    fij += fv.template cast<real>();
-                    if constexpr (rotating) {
-                        auto* tq = store_.template data<field::torque>();
-                        const vec3<double> ft = -ct * vt;
-                        tq[i] += cross(double(r[i]) * nrm, ft).template cast<real>();
-                        tq[j] += cross(double(r[j]) * nrm, ft).template cast<real>();
-                    }
-                }
-                f[i] += fij;
-                f[j] -= fij;
-                ++next_count_[i];
-                ++next_count_[j];
+        if (!use_threads(n)) {
+            suspension_pairs_ = bridge_rows(0, n, n, nullptr);
+        } else {
+            const std::size_t nt = std::size_t(max_threads());
+            bridge_cross_.resize(nt);
+            std::vector<std::size_t> pairs_of(nt, 0);
+            WETDEM_OMP(parallel)
+            {
+                const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
+                auto split = [&](std::size_t part) {  // first row of part `part`, by list entries
+                    if (part == 0) return std::size_t(0);
+                    if (part == k) return n;
+                    const std::uint64_t want = std::uint64_t(row[n]) * part / k;
+                    return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) -
+                                       row.begin());
+                };
+                const std::size_t lo = split(id), hi = split(id + 1);
+                bridge_cross_[id].clear();
+                pairs_of[id] = bridge_rows(lo, hi, hi, &bridge_cross_[id]);
+                WETDEM_OMP(barrier)
+                for (std::size_t u = 0; u < k; ++u)
+                    for (const auto& c : bridge_cross_[u])
+                        if (c.j >= lo && c.j < hi) apply_share(c);
             }
+            for (auto p : pairs_of) suspension_pairs_ += p;
+        }
         auto walls = [&](auto& list) {
             for (auto& w : list) {
                 const auto pose = w.shape.template pose<real>();
@@ -1440,6 +1420,105 @@ private:
         mesh_bridges(L, r, x, f, can_bridge, share, gamma);
         bridge_count_.swap(next_count_);
         if constexpr (suspensions) coordination_.swap(next_coordination_);
+    }
+
+    /// Partner j's share of a pair, applied by j's owner.
+    void apply_share(const partner_share& c) requires bridges {
+        store_.template data<field::force>()[c.j] += c.f;
+        if constexpr (rotating) store_.template data<field::torque>()[c.j] += c.tau;
+        next_count_[c.j] += c.bridge;
+        if constexpr (suspensions) next_coordination_[c.j] += c.touch;
+    }
+
+    /// The bridge (and suspension) pairs of rows [i0, i1); shares for partners at or beyond
+    /// `own` go to `deferred` (all applied at once without). Returns the suspension pairs counted.
+    std::size_t bridge_rows(std::size_t i0, std::size_t i1, std::size_t own, std::vector<partner_share>* deferred) requires bridges {
+        const auto* x = store_.template data<field::position>();
+        const auto* r = store_.template data<field::radius>();
+        const auto* L = store_.template data<field::liquid_volume>();
+        const auto* core = store_.template data<field::core_radius>();
+        const auto* st = store_.template data<field::moisture_state>();
+        const auto* type = store_.template data<field::liquid_type>();
+        auto* f = store_.template data<field::force>();
+        [[maybe_unused]] auto* tq = rotating ? store_.template data<field::torque>() : nullptr;
+        const auto& types = wet_.types();
+        auto can_bridge = [&](std::size_t i) {
+            return core[i] > 0 && st[i] != std::uint8_t(liquid::state::suspension);
+        };
+        auto share = [&](std::size_t i) {
+            return L[i] > 0 ? bridge_.share * double(L[i]) / double(std::max<std::uint32_t>(1, bridge_count_[i])) : 0.0;
+        };
+        auto gamma = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].surface_tension; };
+        [[maybe_unused]] auto viscosity = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].viscosity; };
+        auto to_partner = [&](const partner_share& c) {
+            if (deferred && c.j >= own) deferred->push_back(c);
+            else apply_share(c);
+        };
+        std::size_t suspension_pairs = 0;
+        const auto& row = pairs_.topo.row;
+        const auto& partner = pairs_.topo.partner;
+        for (std::size_t i = i0; i < i1; ++i)
+            for (auto k = row[i]; k < row[i + 1]; ++k) {
+                const std::size_t j = partner[k];
+                auto& b = pairs_.bridged[k];
+                if constexpr (suspensions)
+                    if (st[i] == std::uint8_t(liquid::state::suspension) &&
+                        st[j] == std::uint8_t(liquid::state::suspension)) {
+                        b = 0;
+                        partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 0, 0};
+                        if (suspension_pair(i, j, c)) {
+                            ++suspension_pairs;
+                            to_partner(c);
+                        }
+                        continue;
+                    }
+                if (!(L[i] > 0 || L[j] > 0) || !can_bridge(i) || !can_bridge(j)) {
+                    b = 0;
+                    continue;
+                }
+                const vec3<real> d = x[j] - x[i];
+                const double dist = double(d.norm()), gap = dist - double(r[i] + r[j]);
+                if (gap <= 0) b = 1;
+                if (!b) continue;
+                const double v = share(i) + share(j);
+                if (!(gap < bridge_.law.rupture_distance(double(r[i]), double(r[j]), v))) {
+                    b = 0;
+                    continue;
+                }
+                // gamma of the liquids at the contact: the mean of the two (a dry side has none)
+                const double g = L[i] > 0 && L[j] > 0 ? 0.5 * (gamma(i) + gamma(j)) : (L[i] > 0 ? gamma(i) : gamma(j));
+                const double F = g * bridge_.law.force(double(r[i]), double(r[j]), gap, v);
+                vec3<real> fij = real(F / dist) * d;  // on i, towards j
+                partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 1, 0};
+                if constexpr (lubricated) {
+                    // the liquid's viscous resistance to the surfaces' relative motion
+                    const auto* v = store_.template data<field::velocity>();
+                    const vec3<double> nrm = (d / real(dist)).template cast<double>();
+                    vec3<double> vrel = (v[i] - v[j]).template cast<double>();
+                    if constexpr (rotating) {
+                        const auto* w = store_.template data<field::angular_velocity>();
+                        vrel += cross(w[i].template cast<double>(), double(r[i]) * nrm) +
+                                cross(w[j].template cast<double>(), double(r[j]) * nrm);
+                    }
+                    const double vn = dot(vrel, nrm);
+                    const vec3<double> vt = vrel - vn * nrm;
+                    const double rs = double(r[i]) * double(r[j]) / double(r[i] + r[j]);
+                    const double eta = L[i] > 0 && L[j] > 0 ? 0.5 * (viscosity(i) + viscosity(j)) : (L[i] > 0 ? viscosity(i) : viscosity(j));
+                    const auto [cn, ct] = wet_contact::lubrication(eta, rs, gap, bridge_.min_gap_ratio);
+                    const vec3<double> fv = -(cn * vn) * nrm - ct * vt;  // on i
+                    fij += fv.template cast<real>();
+                    if constexpr (rotating) {
+                        const vec3<double> ft = -ct * vt;
+                        tq[i] += cross(double(r[i]) * nrm, ft).template cast<real>();
+                        c.tau = cross(double(r[j]) * nrm, ft).template cast<real>();
+                    }
+                }
+                f[i] += fij;
+                ++next_count_[i];
+                c.f = -fij;
+                to_partner(c);
+            }
+        return suspension_pairs;
     }
 
     /// Sphere-wall bridges to the mesh walls: one bridge per (particle, mesh), to the nearest
@@ -1509,7 +1588,7 @@ private:
     /// r = 2 r_i r_j / (r_i + r_j), h the liquid layer between the cores (films minus overlap,
     /// at least h_min), k the mean coordination of the two (outer-sphere contacts, last step) and
     /// phi the pair's solid fraction (core volumes over outer volumes). Tangential only.
-    void suspension_pair(std::size_t i, std::size_t j) requires suspensions {
+    bool suspension_pair(std::size_t i, std::size_t j, partner_share& to_j) requires suspensions {
         const auto* x = store_.template data<field::position>();
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
@@ -1519,10 +1598,9 @@ private:
         const vec3<double> d = (x[j] - x[i]).template cast<double>();
         const double dist = d.norm(), ri = double(r[i]), rj = double(r[j]);
         const double overlap = ri + rj - dist;
-        if (!(overlap > 0)) return;
+        if (!(overlap > 0)) return false;
         ++next_coordination_[i];
-        ++next_coordination_[j];
-        ++suspension_pairs_;
+        to_j.touch = 1;
         const vec3<double> nrm = d / dist;  // from i to j
         vec3<double> vrel = (v[i] - v[j]).template cast<double>();
         if constexpr (rotating) {
@@ -1538,12 +1616,13 @@ private:
                                                               (ri - ci) + (rj - cj), overlap, suspension_h_min_),
                                                           phi, k);
         f[i] += res.force.template cast<real>();
-        f[j] -= res.force.template cast<real>();
+        to_j.f = -res.force.template cast<real>();
         if constexpr (rotating) {
             auto* tq = store_.template data<field::torque>();
             tq[i] += cross(ri * nrm, res.force).template cast<real>();
-            tq[j] += cross(rj * nrm, res.force).template cast<real>();
+            to_j.tau = cross(rj * nrm, res.force).template cast<real>();
         }
+        return true;
     }
     /// Eq. (4) between a suspension particle and an analytic wall its outer sphere overlaps: the
     /// wall is coated by the particle's own liquid, the layer is the film minus the overlap (at
@@ -1609,6 +1688,7 @@ private:
                     0.5 * (a.yield_stress + b.yield_stress), 0.5 * (a.plastic_viscosity + b.plastic_viscosity),
                     suspension_m_));
     }
+    std::vector<std::vector<partner_share>> bridge_cross_;  ///< per thread (bridge_forces())
     std::vector<contact::suspension::bingham> bingham_table_;
     std::vector<std::uint32_t> coordination_, next_coordination_;
     std::size_t suspension_pairs_ = 0;
