@@ -1308,6 +1308,32 @@ private:
         return range;
     }
 
+    /// What the bridge pass reads of a particle (one definition for the pair, wall and mesh
+    /// parts): whether it can hold a bridge (a solid core, not a suspension), the liquid each of
+    /// its bridges takes from it (`bridge_share` of its film over its bridges of the last step),
+    /// the surface tension of its liquid.
+    struct bridge_rules {
+        const real *L, *core;
+        const std::uint8_t *st, *type;
+        const std::uint32_t* count;
+        double share_fraction;
+        const std::vector<liquid::type_si>* types;
+        bool can_bridge(std::size_t i) const noexcept {
+            return core[i] > 0 && st[i] != std::uint8_t(liquid::state::suspension);
+        }
+        double share(std::size_t i) const noexcept {
+            return L[i] > 0 ? share_fraction * double(L[i]) / double(std::max<std::uint32_t>(1, count[i])) : 0.0;
+        }
+        double gamma(std::size_t i) const noexcept { return types->empty() ? 0.0 : (*types)[type[i]].surface_tension; }
+        double viscosity(std::size_t i) const noexcept { return types->empty() ? 0.0 : (*types)[type[i]].viscosity; }
+    };
+    /// The rules over the present columns (after bridge_count_ has its size).
+    bridge_rules bridge_rules_now() const requires bridges {
+        return {store_.template data<field::liquid_volume>(), store_.template data<field::core_radius>(),
+                store_.template data<field::moisture_state>(), store_.template data<field::liquid_type>(),
+                bridge_count_.data(), bridge_.share, &wet_.types()};
+    }
+
     /// What a bridge or suspension pair adds to its partner j: force, torque, a bridge and an
     /// outer-sphere contact to count. A thread applies it at once when it owns j, else after
     /// the barrier (bridge_forces()).
@@ -1329,11 +1355,8 @@ private:
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
         const auto* L = store_.template data<field::liquid_volume>();
-        const auto* core = store_.template data<field::core_radius>();
         const auto* st = store_.template data<field::moisture_state>();
-        const auto* type = store_.template data<field::liquid_type>();
         auto* f = store_.template data<field::force>();
-        const auto& types = wet_.types();
         bridge_count_.resize(n, 0);
         next_count_.assign(n, 0);
         if constexpr (suspensions) {
@@ -1341,13 +1364,7 @@ private:
             next_coordination_.assign(n, 0);
             suspension_pairs_ = 0;
         }
-        auto can_bridge = [&](std::size_t i) {
-            return core[i] > 0 && st[i] != std::uint8_t(liquid::state::suspension);
-        };
-        auto share = [&](std::size_t i) {
-            return L[i] > 0 ? bridge_.share * double(L[i]) / double(std::max<std::uint32_t>(1, bridge_count_[i])) : 0.0;
-        };
-        auto gamma = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].surface_tension; };
+        const bridge_rules rules = bridge_rules_now();
         const auto& row = pairs_.topo.row;
         if (!use_threads(n)) {
             suspension_pairs_ = bridge_rows(0, n, n, nullptr);
@@ -1389,19 +1406,19 @@ private:
                             if (!w.liquid_slip) suspension_wall(w, pose, i, c, fw, tw);
                             continue;
                         }
-                    if (!(L[i] > 0) || !can_bridge(i)) {
+                    if (!(L[i] > 0) || !rules.can_bridge(i)) {
                         b = 0;
                         continue;
                     }
                     const double gap = double(pose.distance(x[i])) - double(r[i]);
                     if (gap <= 0) b = 1;
                     if (!b) continue;
-                    const double v = share(i);
+                    const double v = rules.share(i);
                     if (!(gap < bridge_.law.rupture_distance_wall(double(r[i]), v))) {
                         b = 0;
                         continue;
                     }
-                    const double F = gamma(i) * bridge_.law.force_wall(double(r[i]), gap, v);
+                    const double F = rules.gamma(i) * bridge_.law.force_wall(double(r[i]), gap, v);
                     const vec3<real> nrm = pose.normal(x[i]);
                     const vec3<real> fi = real(-F) * nrm;  // towards the wall
                     f[i] += fi;
@@ -1417,7 +1434,7 @@ private:
         };
         walls(planes_);
         walls(cylinders_);
-        mesh_bridges(L, r, x, f, can_bridge, share, gamma);
+        mesh_bridges(L, r, x, f, rules);
         bridge_count_.swap(next_count_);
         if constexpr (suspensions) coordination_.swap(next_coordination_);
     }
@@ -1436,20 +1453,10 @@ private:
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
         const auto* L = store_.template data<field::liquid_volume>();
-        const auto* core = store_.template data<field::core_radius>();
         const auto* st = store_.template data<field::moisture_state>();
-        const auto* type = store_.template data<field::liquid_type>();
         auto* f = store_.template data<field::force>();
         [[maybe_unused]] auto* tq = rotating ? store_.template data<field::torque>() : nullptr;
-        const auto& types = wet_.types();
-        auto can_bridge = [&](std::size_t i) {
-            return core[i] > 0 && st[i] != std::uint8_t(liquid::state::suspension);
-        };
-        auto share = [&](std::size_t i) {
-            return L[i] > 0 ? bridge_.share * double(L[i]) / double(std::max<std::uint32_t>(1, bridge_count_[i])) : 0.0;
-        };
-        auto gamma = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].surface_tension; };
-        [[maybe_unused]] auto viscosity = [&](std::size_t i) { return types.empty() ? 0.0 : types[type[i]].viscosity; };
+        const bridge_rules rules = bridge_rules_now();
         auto to_partner = [&](const partner_share& c) {
             if (deferred && c.j >= own) deferred->push_back(c);
             else apply_share(c);
@@ -1472,7 +1479,7 @@ private:
                         }
                         continue;
                     }
-                if (!(L[i] > 0 || L[j] > 0) || !can_bridge(i) || !can_bridge(j)) {
+                if (!(L[i] > 0 || L[j] > 0) || !rules.can_bridge(i) || !rules.can_bridge(j)) {
                     b = 0;
                     continue;
                 }
@@ -1480,13 +1487,13 @@ private:
                 const double dist = double(d.norm()), gap = dist - double(r[i] + r[j]);
                 if (gap <= 0) b = 1;
                 if (!b) continue;
-                const double v = share(i) + share(j);
+                const double v = rules.share(i) + rules.share(j);
                 if (!(gap < bridge_.law.rupture_distance(double(r[i]), double(r[j]), v))) {
                     b = 0;
                     continue;
                 }
                 // gamma of the liquids at the contact: the mean of the two (a dry side has none)
-                const double g = L[i] > 0 && L[j] > 0 ? 0.5 * (gamma(i) + gamma(j)) : (L[i] > 0 ? gamma(i) : gamma(j));
+                const double g = L[i] > 0 && L[j] > 0 ? 0.5 * (rules.gamma(i) + rules.gamma(j)) : (L[i] > 0 ? rules.gamma(i) : rules.gamma(j));
                 const double F = g * bridge_.law.force(double(r[i]), double(r[j]), gap, v);
                 vec3<real> fij = real(F / dist) * d;  // on i, towards j
                 partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 1, 0};
@@ -1503,7 +1510,7 @@ private:
                     const double vn = dot(vrel, nrm);
                     const vec3<double> vt = vrel - vn * nrm;
                     const double rs = double(r[i]) * double(r[j]) / double(r[i] + r[j]);
-                    const double eta = L[i] > 0 && L[j] > 0 ? 0.5 * (viscosity(i) + viscosity(j)) : (L[i] > 0 ? viscosity(i) : viscosity(j));
+                    const double eta = L[i] > 0 && L[j] > 0 ? 0.5 * (rules.viscosity(i) + rules.viscosity(j)) : (L[i] > 0 ? rules.viscosity(i) : rules.viscosity(j));
                     const auto [cn, ct] = wet_contact::lubrication(eta, rs, gap, bridge_.min_gap_ratio);
                     const vec3<double> fv = -(cn * vn) * nrm - ct * vt;  // on i
                     fij += fv.template cast<real>();
@@ -1526,8 +1533,7 @@ private:
     /// until the gap to the nearest feature exceeds the rupture distance; the bridged particles'
     /// ids are kept per mesh (sorted), so the bridge survives list rebuilds and re-sorting. The
     /// reaction enters the mesh's force, torque and power.
-    void mesh_bridges(const auto* L, const auto* r, const auto* x, auto* f, const auto& can_bridge, const auto& share,
-                      const auto& gamma) requires bridges {
+    void mesh_bridges(const auto* L, const auto* r, const auto* x, auto* f, const bridge_rules& rules) requires bridges {
         if (meshes_.empty()) return;
         const auto* id = store_.template data<field::id>();
         [[maybe_unused]] const auto* st = store_.template data<field::moisture_state>();
@@ -1554,8 +1560,8 @@ private:
                                            vec3<double>((vel.v + vel.w.cross(cp - vel.p)).eval()), vec3<double>(cp), vel.p, fw, tw);
                         continue;
                     }
-                if (!(L[i] > 0) || !can_bridge(i)) continue;
-                const double ri = double(r[i]), v = share(i);
+                if (!(L[i] > 0) || !rules.can_bridge(i)) continue;
+                const double ri = double(r[i]), v = rules.share(i);
                 const double rupture = bridge_.law.rupture_distance_wall(ri, v);
                 const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
                 const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, ri + rupture, found), found.size());
@@ -1568,7 +1574,7 @@ private:
                 if (!(gap <= 0) && !was) continue;  // forms only at contact
                 if (!(gap < rupture)) continue;     // ruptured
                 w.bridged_next.push_back(id[i]);
-                const double F = gamma(i) * bridge_.law.force_wall(ri, gap, v);
+                const double F = rules.gamma(i) * bridge_.law.force_wall(ri, gap, v);
                 const Eigen::Vector3d fi = -F * found[best].normal.eigen();  // towards the wall
                 f[i] += vec3<real>(fi.cast<real>().eval());
                 fw -= fi;
