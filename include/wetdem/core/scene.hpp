@@ -1365,7 +1365,6 @@ private:
             suspension_pairs_ = 0;
         }
         const bridge_rules rules = bridge_rules_now();
-        const auto& row = pairs_.topo.row;
         if (!use_threads(n)) {
             suspension_pairs_ = bridge_rows(0, n, n, nullptr);
         } else {
@@ -1375,14 +1374,7 @@ private:
             WETDEM_OMP(parallel)
             {
                 const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
-                auto split = [&](std::size_t part) {  // first row of part `part`, by list entries
-                    if (part == 0) return std::size_t(0);
-                    if (part == k) return n;
-                    const std::uint64_t want = std::uint64_t(row[n]) * part / k;
-                    return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) -
-                                       row.begin());
-                };
-                const std::size_t lo = split(id), hi = split(id + 1);
+                const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
                 bridge_cross_[id].clear();
                 pairs_of[id] = bridge_rows(lo, hi, hi, &bridge_cross_[id]);
                 WETDEM_OMP(barrier)
@@ -1990,6 +1982,16 @@ private:
         b.n = 0;
     }
 
+    /// First row of part `part` of `parts` contiguous ranges of rows [0, n) holding equal shares
+    /// of the pair-list entries (the ranges the threaded pair and bridge passes own).
+    std::size_t first_row_of(std::size_t part, std::size_t parts, std::size_t n) const noexcept {
+        const auto& row = pairs_.topo.row;
+        if (part == 0) return 0;
+        if (part == parts) return n;
+        const std::uint64_t want = std::uint64_t(row[n]) * part / parts;
+        return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) - row.begin());
+    }
+
     /// Share of a pair for a partner owned by another thread, applied after the barrier.
     struct cross_share {
         std::uint32_t j;
@@ -2018,21 +2020,13 @@ private:
         cross_.resize(nt);
         wall_sums_.assign(nt * nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
         auto* f = store_.template data<field::force>();
-        const auto& row = pairs_.topo.row;
         int used = 1;
         WETDEM_OMP(parallel)
         {
             const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
             WETDEM_OMP(single)
             used = int(k);
-            auto split = [&](std::size_t part) {  // first row of part `part`, by list entries
-                if (part == 0) return std::size_t(0);
-                if (part == k) return n;
-                const std::uint64_t want = std::uint64_t(row[n]) * part / k;
-                return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) -
-                                   row.begin());
-            };
-            const std::size_t lo = split(id), hi = split(id + 1);
+            const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
             cross_[id].clear();
             pair_rows(lo, hi, hi, *batches_[id], &cross_[id]);
             WETDEM_OMP(barrier)
