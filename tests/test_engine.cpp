@@ -12,6 +12,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "errors.hpp"
+#include "threads.hpp"
 
 using namespace wetdem;
 namespace u = wetdem::units;
@@ -280,12 +281,7 @@ TEST_CASE("threads: the threaded pair loop gives the serial result to round-off"
         s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
         s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
         s.set_time_step(5e-6 * u::seconds);
-        set_threads(threads);
-        const std::size_t keep = parallel_min_particles;
-        parallel_min_particles = 0;  // thread even this small scene
-        s.run(2000);
-        parallel_min_particles = keep;
-        set_threads(1);
+        run_on_threads(s, threads, 2000);
         return s.particles().column<field::position>();
     };
     const auto a = final_state(1);

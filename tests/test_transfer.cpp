@@ -12,6 +12,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "errors.hpp"
+#include "threads.hpp"
 
 using namespace wetdem;
 namespace u = wetdem::units;
@@ -560,12 +561,7 @@ TEST_CASE("threads: the threaded bridge and suspension pass gives the serial res
         s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, b.cement);
         s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
         s.set_time_step(0.5 * s.critical_time_step());
-        set_threads(threads);
-        const std::size_t keep = parallel_min_particles;
-        parallel_min_particles = 0;  // thread even this small scene
-        s.run(1500);
-        parallel_min_particles = keep;
-        set_threads(1);
+        run_on_threads(s, threads, 1500);
         outcome o;
         for (const auto& p : s.particles().column<field::position>()) o.x.push_back(p.template cast<double>());
         for (const auto& p : s.particles().column<field::velocity>()) o.v.push_back(p.template cast<double>());
