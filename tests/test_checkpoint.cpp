@@ -75,6 +75,7 @@ void check_same_pairs(const Scene& a, const Scene& b) {
         if (pa.closed[k]) same_history = std::memcmp(&pa.state[k], &pb.state[k], sizeof(pa.state[k])) == 0;
     CHECK(same_history);
     CHECK(same_bytes(pa.bridged, pb.bridged));
+    CHECK(same_bytes(pa.bridge_volume, pb.bridge_volume));
     CHECK(same_bytes(pa.gap, pb.gap));
 }
 template <class Scene>
@@ -250,6 +251,8 @@ TEST_CASE("checkpoint: a wet box with water injected resumes bit for bit, liquid
     CHECK(c->rebuilds() == a->rebuilds());
     CHECK(c->contact_count() == a->contact_count());
     CHECK(c->bridge_count() == a->bridge_count());
+    CHECK(a->liquid_in_bridges() > 0);
+    CHECK(c->liquid_in_bridges() == a->liquid_in_bridges());
     CHECK(differing_columns(*a, *c) == "");
     check_same_pairs(*a, *c);
     check_same_walls(*a, *c);

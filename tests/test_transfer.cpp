@@ -423,6 +423,105 @@ TEST_CASE("bridges: two moist grains pulled apart feel Mikami's force until the 
     CHECK(ruptured);
 }
 
+TEST_CASE("bridges: a bridge keeps the liquid it took when it formed and gives it back when it ruptures") {
+    // i and j part; k hits j while the i-j bridge stands. The i-j bridge keeps V = 0.5 (L + L)
+    // (Mikami's force at every gap); j lends the new bridge 0.5 L / 2 (two bridges), k 0.5 L.
+    bridge_setup b;
+    const double L = 1e-10;
+    const auto i = b.moist(0, 0, -1.0, 0, L), j = b.moist(2.0002e-3, 0, 0.5, 0, L);
+    b.s.set_time_step(2e-7 * u::seconds);
+    b.s.run(1);
+    const double R0 = double(b.s.particles().column<field::radius>()[0]);
+    const auto k = b.moist(2.0002e-3 + 2 * R0 + 1e-4, 0, -1.0, 0, L);
+    b.s.run(1);
+    const double gamma = 0.0728;
+    auto volume = [&](std::uint64_t id) { return double(b.s.particles().column<field::liquid_volume>()[*b.s.index_of(id)]); };
+    const double Li = volume(i), Lj = volume(j), Lk = volume(k), total = Li + Lj + Lk;
+    double worst_ij = 0, worst_jk = 0;
+    int samples_ij = 0, samples_jk = 0;
+    bool both = false, lent_right = false;
+    for (int step = 0; step < 4000; ++step) {
+        b.s.run(10);
+        const auto& p = b.s.particles();
+        const auto ii = *b.s.index_of(i), jj = *b.s.index_of(j), kk = *b.s.index_of(k);
+        const auto& x = p.column<field::position>();
+        const double gij = (x[jj] - x[ii]).norm() - 2 * R0, gjk = (x[kk] - x[jj]).norm() - 2 * R0;
+        if (b.s.bridge_count() == 2) {
+            both = true;
+            lent_right = b.s.liquid_in_bridges(ii) == 0.5 * Li && b.s.liquid_in_bridges(jj) == 0.5 * Lj + 0.25 * Lj &&
+                         b.s.liquid_in_bridges(kk) == 0.5 * Lk;
+            // i's only force is the i-j bridge; k's only force the j-k bridge (once they parted)
+            if (gij > 0 && gij < 0.98 * std::cbrt(L)) {
+                const double expect = mikami_equal(R0, gij, 0.5 * (Li + Lj), gamma, 0.0);
+                worst_ij = std::max(worst_ij, std::abs(double(p.column<field::force>()[ii][0]) - expect) / expect);
+                ++samples_ij;
+            }
+            if (gjk > 0 && gjk < 0.98 * std::cbrt(0.75 * L)) {
+                const double expect = mikami_equal(R0, gjk, 0.5 * Lk + 0.25 * Lj, gamma, 0.0);
+                worst_jk = std::max(worst_jk, std::abs(double(-p.column<field::force>()[kk][0]) - expect) / expect);
+                ++samples_jk;
+            }
+        }
+        if (both && b.s.bridge_count() == 0) break;
+    }
+    MESSAGE("i-j bridge vs Mikami with the volume it formed with, while j holds a second bridge: " << samples_ij
+            << " samples, max relative difference " << worst_ij << "; j-k bridge: " << samples_jk << " samples, " << worst_jk);
+    CHECK(both);
+    CHECK(lent_right);
+    CHECK(samples_ij > 10);
+    CHECK(samples_jk > 10);
+    CHECK(worst_ij < 1e-6);
+    CHECK(worst_jk < 1e-6);
+    // all ruptured: nothing lent, every film as it was
+    CHECK(b.s.bridge_count() == 0);
+    CHECK(b.s.liquid_in_bridges() == 0.0);
+    CHECK(volume(i) == Li);
+    CHECK(volume(j) == Lj);
+    CHECK(volume(k) == Lk);
+    CHECK(volume(i) + volume(j) + volume(k) == total);
+}
+
+TEST_CASE("bridges: transfer cannot take the liquid a grain has lent to its bridges") {
+    // moist i bridged to moist j and to dry k; the bridges hold 0.9 of each moist film, so of
+    // the liquid the shear exchange (eq. 2) would move to k to equalise them, k can get only the
+    // unlent tenth of i's film and of j's (j feeds i as i dries).
+    bridge_setup b;
+    b.s.set_bridges({.bridge_share = 0.9});
+    {
+        transfer::parameters t;
+        t.exchange_fraction = 1.0 * u::si::hertz;
+        b.s.set_transfer(t);
+    }
+    const double L = 1e-10;
+    const auto i = b.moist(0, 0, 0, 0, L);
+    b.s.set_time_step(2e-7 * u::seconds);
+    b.s.run(1);
+    const double R0 = double(b.s.particles().column<field::radius>()[0]);
+    const auto j = b.moist(2 * R0 - 1e-7, 0, 0, 0, L);
+    const auto k = b.moist(-(R0 + 1e-3 - 1e-7), 0, 0, 0, 0.0);
+    b.s.run(1);
+    auto column = [&](std::uint64_t id) { return double(b.s.particles().column<field::liquid_volume>()[*b.s.index_of(id)]); };
+    const double Li = column(i), Lj = column(j), total = Li + Lj + column(k);
+    double least_spare = std::numeric_limits<double>::infinity();
+    for (int step = 0; step < 2000; ++step) {
+        // k is driven to spin in place: the shear of eq. (2) moves liquid from i to it
+        b.s.particles().column<field::angular_velocity>()[*b.s.index_of(k)] = vec3<double>(0.0, 0.0, 300.0);
+        b.s.run(10);
+        for (auto id : {i, j}) least_spare = std::min(least_spare, column(id) - b.s.liquid_in_bridges(*b.s.index_of(id)));
+    }
+    const double held = b.s.liquid_in_bridges(*b.s.index_of(i));
+    MESSAGE("i: film " << Li << " -> " << column(i) << " m^3, lent to its bridges " << held << ", k got " << column(k)
+                       << "; least unlent film " << least_spare);
+    CHECK(b.s.bridge_count() == 2);
+    CHECK(held == doctest::Approx(0.9 * Li).epsilon(1e-12));
+    CHECK(least_spare >= 0);
+    CHECK(column(k) > 0);                                      // transfer ran
+    // and took no lent liquid: at most the unlent tenth of i's film and of j's (which feeds i)
+    CHECK(column(k) <= 0.1 * (Li + Lj) * (1 + 1e-12));
+    CHECK(column(i) + column(j) + column(k) == doctest::Approx(total).epsilon(1e-14));
+    CHECK(b.s.liquid_quanta_totals() == b.s.liquid_added());
+}
+
 TEST_CASE("bridges: no bridge before the first contact (hysteresis)") {
     bridge_setup b;
     const double L = 1e-10;

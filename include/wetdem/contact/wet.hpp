@@ -36,9 +36,11 @@ struct parameters {
     units::plane_angle contact_angle{0.0 * units::si::radians};  ///< theta, [0, pi/2)
     contact::bridge::force_law law = contact::bridge::force_law::mikami;
     contact::bridge::rupture_law rupture = contact::bridge::rupture_law::lian;
-    /// Share of a particle's liquid that its bridges hold, split evenly among them: a bridge of
-    /// particles i and j has V = share (L_i / n_i + L_j / n_j), n the particles' bridge counts.
-    /// The liquid stays counted with the particles (the transfer ledger is not changed).
+    /// Share of a particle's liquid that its bridges hold. A bridge of particles i and j takes,
+    /// when it forms, V = v_i + v_j with v_i = min(share L_i / n_i, what i has not lent yet),
+    /// n_i the bridges of i in that step, keeps V while it lasts and gives each side its v back
+    /// when it ruptures. The lent liquid stays in the particles' liquid_volume and mass (the
+    /// transfer ledger is not changed), but transfer cannot move it (scene::liquid_in_bridges).
     double bridge_share = 0.5;
     /// Lubrication (viscous_bridges): the gap is floored at this fraction of R*.
     double min_gap_ratio = 0.01;

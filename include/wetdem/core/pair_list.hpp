@@ -28,8 +28,17 @@ struct pair_topology {
 
 inline constexpr std::uint32_t removed_index = std::numeric_limits<std::uint32_t>::max();
 
+/// The liquid a bridge holds (m^3), by the particle it came from: `own` from the row's particle,
+/// `partner` from its partner (a wall bridge has `own` only). Fixed when the bridge forms, freed
+/// when it ruptures (the scene's bridge pass).
+struct bridge_liquid {
+    double own = 0, partner = 0;
+    double total() const noexcept { return own + partner; }
+};
+
 /// `Bridged`: the list also keeps a liquid-bridge flag per entry (wet scenes with bridges): a
-/// bridge formed at contact persists while the particles separate, so it outlives `closed`.
+/// bridge formed at contact persists while the particles separate, so it outlives `closed`;
+/// with it the liquid the bridge holds.
 template <class State, bool Stored, bool Bridged = false>
 class pair_list {
 public:
@@ -37,6 +46,7 @@ public:
     std::vector<std::uint8_t> closed;   ///< aligned with topo.partner
     std::vector<State> state;           ///< aligned with topo.partner when Stored
     std::vector<std::uint8_t> bridged;  ///< aligned with topo.partner when Bridged
+    std::vector<bridge_liquid> bridge_volume;  ///< aligned with topo.partner when Bridged
     /// Surface gap of each pair at the last build; the scene orders each row by it, so that a
     /// row can stop at the first pair that cannot have closed yet.
     std::vector<float> gap;
@@ -50,7 +60,10 @@ public:
     void adopt(pair_topology& fresh) {
         next_closed_.assign(fresh.size(), 0);
         if constexpr (Stored) next_state_.resize(fresh.size());
-        if constexpr (Bridged) next_bridged_.assign(fresh.size(), 0);
+        if constexpr (Bridged) {
+            next_bridged_.assign(fresh.size(), 0);
+            next_volume_.assign(fresh.size(), bridge_liquid{});
+        }
         const std::size_t n = std::min(fresh.rows(), topo.rows());
         for (std::size_t i = 0; i < n; ++i) {
             const std::uint32_t a0 = topo.row[i], ae = topo.row[i + 1];
@@ -62,14 +75,20 @@ public:
                             next_closed_[b] = 1;
                             if constexpr (Stored) next_state_[b] = state[a];
                         }
-                        if constexpr (Bridged) next_bridged_[b] = bridged[a];
+                        if constexpr (Bridged) {
+                            next_bridged_[b] = bridged[a];
+                            next_volume_[b] = bridge_volume[a];
+                        }
                         break;
                     }
             }
         }
         closed.swap(next_closed_);
         if constexpr (Stored) state.swap(next_state_);
-        if constexpr (Bridged) bridged.swap(next_bridged_);
+        if constexpr (Bridged) {
+            bridged.swap(next_bridged_);
+            bridge_volume.swap(next_volume_);
+        }
         std::swap(topo, fresh);
     }
 
@@ -93,6 +112,7 @@ public:
         t.partner.resize(count[new_n]);
         std::vector<State> s(Stored ? count[new_n] : 0);
         std::vector<std::uint8_t> c(count[new_n], 1), br(Bridged ? count[new_n] : 0);
+        std::vector<bridge_liquid> bv(Bridged ? count[new_n] : 0);
         std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
         for (std::size_t i = 0; i < old_n; ++i)
             for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k) {
@@ -102,7 +122,11 @@ public:
                 t.partner[slot] = std::max(a, b);
                 if constexpr (Stored) s[slot] = state[k];
                 c[slot] = closed[k];
-                if constexpr (Bridged) br[slot] = bridged[k];
+                if constexpr (Bridged) {
+                    br[slot] = bridged[k];
+                    bv[slot] = bridge_volume[k];
+                    if (b < a) std::swap(bv[slot].own, bv[slot].partner);  // the partner owns the row now
+                }
             }
         // sort each row by partner (rows are short)
         for (std::size_t i = 0; i < new_n; ++i) {
@@ -112,19 +136,26 @@ public:
                     std::swap(t.partner[y - 1], t.partner[y]);
                     if constexpr (Stored) std::swap(s[y - 1], s[y]);
                     std::swap(c[y - 1], c[y]);
-                    if constexpr (Bridged) std::swap(br[y - 1], br[y]);
+                    if constexpr (Bridged) {
+                        std::swap(br[y - 1], br[y]);
+                        std::swap(bv[y - 1], bv[y]);
+                    }
                 }
         }
         topo = std::move(t);
         closed.swap(c);
         if constexpr (Stored) state.swap(s);
-        if constexpr (Bridged) bridged.swap(br);
+        if constexpr (Bridged) {
+            bridged.swap(br);
+            bridge_volume.swap(bv);
+        }
     }
 
 private:
     std::vector<std::uint8_t> next_closed_;
     std::vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
+    std::vector<bridge_liquid> next_volume_;
 };
 
 /// Particle-wall candidates of one wall: particles near it at the last build (ascending), with
@@ -135,17 +166,24 @@ struct wall_list {
     std::vector<std::uint8_t> closed;
     std::vector<State> state;
     std::vector<std::uint8_t> bridged;  ///< a liquid bridge to the wall (when Bridged)
+    std::vector<double> bridge_volume;  ///< the liquid that bridge holds (m^3, when Bridged)
 
     /// Replace the candidates by `fresh` (ascending), carrying flags and histories over.
     void adopt(std::vector<std::uint32_t>& fresh) {
         next_closed_.assign(fresh.size(), 0);
         if constexpr (Stored) next_state_.resize(fresh.size());
-        if constexpr (Bridged) next_bridged_.assign(fresh.size(), 0);
+        if constexpr (Bridged) {
+            next_bridged_.assign(fresh.size(), 0);
+            next_volume_.assign(fresh.size(), 0.0);
+        }
         std::size_t a = 0, b = 0;
         while (a < particle.size() && b < fresh.size()) {
             if (particle[a] == fresh[b]) {
                 next_closed_[b] = closed[a];
-                if constexpr (Bridged) next_bridged_[b] = bridged[a];
+                if constexpr (Bridged) {
+                    next_bridged_[b] = bridged[a];
+                    next_volume_[b] = bridge_volume[a];
+                }
                 if constexpr (Stored)
                     if (closed[a]) next_state_[b] = state[a];
                 ++a;
@@ -158,7 +196,10 @@ struct wall_list {
         }
         closed.swap(next_closed_);
         if constexpr (Stored) state.swap(next_state_);
-        if constexpr (Bridged) bridged.swap(next_bridged_);
+        if constexpr (Bridged) {
+            bridged.swap(next_bridged_);
+            bridge_volume.swap(next_volume_);
+        }
         particle.swap(fresh);
     }
 
@@ -167,7 +208,10 @@ struct wall_list {
         particle.push_back(i);
         closed.push_back(0);
         if constexpr (Stored) state.emplace_back();
-        if constexpr (Bridged) bridged.push_back(0);
+        if constexpr (Bridged) {
+            bridged.push_back(0);
+            bridge_volume.push_back(0.0);
+        }
     }
 
     /// Particle indices changed (see pair_list::remap); closed entries are kept, re-sorted.
@@ -182,22 +226,30 @@ struct wall_list {
         std::vector<std::uint32_t> p(kept.size());
         std::vector<State> s(Stored ? kept.size() : 0);
         std::vector<std::uint8_t> c(kept.size()), br(Bridged ? kept.size() : 0);
+        std::vector<double> bv(Bridged ? kept.size() : 0);
         for (std::size_t q = 0; q < kept.size(); ++q) {
             p[q] = kept[q].first;
             if constexpr (Stored) s[q] = state[kept[q].second];
             c[q] = closed[kept[q].second];
-            if constexpr (Bridged) br[q] = bridged[kept[q].second];
+            if constexpr (Bridged) {
+                br[q] = bridged[kept[q].second];
+                bv[q] = bridge_volume[kept[q].second];
+            }
         }
         particle.swap(p);
         closed.swap(c);
         if constexpr (Stored) state.swap(s);
-        if constexpr (Bridged) bridged.swap(br);
+        if constexpr (Bridged) {
+            bridged.swap(br);
+            bridge_volume.swap(bv);
+        }
     }
 
 private:
     std::vector<std::uint8_t> next_closed_;
     std::vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
+    std::vector<double> next_volume_;
 };
 
 }  // namespace wetdem

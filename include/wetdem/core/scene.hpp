@@ -226,6 +226,16 @@ public:
         for (const auto& w : meshes_) c += w.bridged.size();
         return c;
     }
+    /// Liquid held in the liquid bridges (m^3): each bridge takes its volume from the films of
+    /// the particles it joins when it forms and gives it back when it ruptures. It stays in
+    /// those particles' `liquid_volume` (and mass), but transfer cannot move it.
+    double liquid_in_bridges() const requires bridges {
+        double v = 0;
+        for (double h : held_) v += h;
+        return v;
+    }
+    /// The liquid particle i has lent to its bridges (m^3).
+    double liquid_in_bridges(std::size_t i) const requires bridges { return i < held_.size() ? held_[i] : 0.0; }
 
     /// Injected droplets far from everything join the lists without a rebuild (the default);
     /// `true` rebuilds the lists on every insertion instead (the same physics, another
@@ -628,12 +638,14 @@ public:
         if (!prepared_) return;  // the next step prepares (and lists) afresh
         const auto m = pairs_.topo.partner.size();
         bool ok = pairs_.topo.row.size() == n + 1 && pairs_.closed.size() == m && pairs_.gap.size() == m &&
-                  (!has_history || pairs_.state.size() == m) && (!bridges || pairs_.bridged.size() == m) &&
+                  (!has_history || pairs_.state.size() == m) &&
+                  (!bridges || (pairs_.bridged.size() == m && pairs_.bridge_volume.size() == m)) &&
                   pairs_.topo.row.back() == m;
         for (std::size_t k = 0; ok && k < m; ++k) ok = pairs_.topo.partner[k] < n;
         auto list_ok = [&](const auto& l) {
             const auto c = l.particle.size();
-            bool good = l.closed.size() == c && (!has_history || l.state.size() == c) && (!bridges || l.bridged.size() == c);
+            bool good = l.closed.size() == c && (!has_history || l.state.size() == c) &&
+                        (!bridges || (l.bridged.size() == c && l.bridge_volume.size() == c));
             for (auto i : l.particle) good = good && i < n;
             return good;
         };
@@ -643,7 +655,9 @@ public:
             for (auto i : w.candidates) ok = ok && i < n;
             ok = ok && w.tri_begin.size() == w.candidates.size() + 1 && w.tri_begin.back() == w.tris.size();
             for (auto t : w.tris) ok = ok && t < w.mesh.triangles().size();
+            ok = ok && (!bridges || w.bridge_volume.size() == w.bridged.size());
         }
+        if constexpr (bridges) ok = ok && held_.size() <= n;
         if (!ok) ar.corrupt("the pair or wall lists do not match the " + std::to_string(n) + " particles");
     }
 
@@ -669,7 +683,9 @@ private:
             std::vector<std::uint32_t> tri_begin, tris;
             geometry::rigid_transform built;
             std::vector<mesh_contact_state> history, next;
-            std::vector<std::uint64_t> bridged, bridged_next;
+            std::vector<std::uint64_t> bridged;
+            std::vector<double> bridge_volume;
+            std::vector<mesh_bridge> bridged_next;
             std::string name;
             Eigen::Vector3d force, torque;
             std::optional<geometry::planetary_si> planet;
@@ -691,7 +707,7 @@ private:
                       "scene: a wall or mesh-contact struct changed; add its new member to checkpoint_state()");
         ar(s.time_, s.steps_, s.rebuilds_, s.next_id_, s.prepared_, s.finish_deferred_);
         ar(s.reach_, s.growth_, s.box_lo_, s.box_hi_, s.mesh_reach_, s.rebuild_causes_, s.list_range_);
-        ar(s.bridge_count_, s.coordination_, s.suspension_pairs_);
+        ar(s.bridge_count_, s.coordination_, s.suspension_pairs_, s.held_);
         // every column, raw
         std::uint64_t n = s.store_.size();
         ar(n);
@@ -709,7 +725,7 @@ private:
             for (std::size_t k = 0; k < state.size(); ++k)
                 if (closed[k]) ar(state[k]);
         };
-        ar(s.pairs_.topo.row, s.pairs_.topo.partner, s.pairs_.closed, s.pairs_.bridged, s.pairs_.gap);
+        ar(s.pairs_.topo.row, s.pairs_.topo.partner, s.pairs_.closed, s.pairs_.bridged, s.pairs_.bridge_volume, s.pairs_.gap);
         history(s.pairs_.state, s.pairs_.closed);
         // walls: pose (reference and current: set_wall_motion rebases), motion, candidates, the
         // pose at the last build, the last force and torque
@@ -723,7 +739,7 @@ private:
                 shape(w.shape);
                 shape(w.built);
                 motion(w.motion);
-                ar(w.list.particle, w.list.closed, w.list.bridged, w.force, w.torque);
+                ar(w.list.particle, w.list.closed, w.list.bridged, w.list.bridge_volume, w.force, w.torque);
                 history(w.list.state, w.list.closed);
             }
         };
@@ -739,7 +755,7 @@ private:
                 else w.planet.reset();
             }
             if (planet) ar(w.planet->o, w.planet->a, w.planet->p0, w.planet->w_orbit, w.planet->w_arm, w.planet->t0);
-            ar(w.candidates, w.tri_begin, w.tris, w.bridged, w.force, w.torque, w.power);  // (bridged_next, next: scratch)
+            ar(w.candidates, w.tri_begin, w.tris, w.bridged, w.bridge_volume, w.force, w.torque, w.power);  // (bridged_next, next: scratch)
             std::uint64_t nh = w.history.size();  // member by member: no padding bytes in the file
             ar(nh);
             if constexpr (Archive::loading) w.history.resize(std::size_t(nh));
@@ -1164,6 +1180,7 @@ private:
         build_wall_lists(planes_);
         build_wall_lists(cylinders_);
         build_mesh_lists();
+        if constexpr (bridges) recount_bridge_liquid();  // bridges dropped with their pairs, a new order
         ++rebuilds_;
     }
 
@@ -1309,29 +1326,35 @@ private:
     }
 
     /// What the bridge pass reads of a particle (one definition for the pair, wall and mesh
-    /// parts): whether it can hold a bridge (a solid core, not a suspension), the liquid each of
-    /// its bridges takes from it (`bridge_share` of its film over its bridges of the last step),
-    /// the surface tension of its liquid.
+    /// parts): whether it can hold a bridge (a solid core, not a suspension), the liquid a bridge
+    /// forming now takes from it, the surface tension and viscosity of its liquid.
     struct bridge_rules {
         const real *L, *core;
         const std::uint8_t *st, *type;
         const std::uint32_t* count;
+        const double* held;
         double share_fraction;
         const std::vector<liquid::type_si>* types;
         bool can_bridge(std::size_t i) const noexcept {
             return core[i] > 0 && st[i] != std::uint8_t(liquid::state::suspension);
         }
-        double share(std::size_t i) const noexcept {
-            return L[i] > 0 ? share_fraction * double(L[i]) / double(std::max<std::uint32_t>(1, count[i])) : 0.0;
+        /// The liquid a new bridge takes from i: `bridge_share` of its film over its bridges
+        /// (`count`), at most what the film has not lent to other bridges yet.
+        double lend(std::size_t i, std::uint32_t bridges_of_i) const noexcept {
+            if (!(L[i] > 0)) return 0.0;
+            const double spare = std::max(0.0, double(L[i]) - held[i]);
+            return std::min(spare, share_fraction * double(L[i]) / double(std::max<std::uint32_t>(1, bridges_of_i)));
         }
+        /// The same with i's bridges of the last pass (a bridge's volume in the pass it forms).
+        double lend(std::size_t i) const noexcept { return lend(i, count[i] + 1); }
         double gamma(std::size_t i) const noexcept { return types->empty() ? 0.0 : (*types)[type[i]].surface_tension; }
         double viscosity(std::size_t i) const noexcept { return types->empty() ? 0.0 : (*types)[type[i]].viscosity; }
     };
-    /// The rules over the present columns (after bridge_count_ has its size).
+    /// The rules over the present columns (after bridge_count_ and held_ have their size).
     bridge_rules bridge_rules_now() const requires bridges {
         return {store_.template data<field::liquid_volume>(), store_.template data<field::core_radius>(),
                 store_.template data<field::moisture_state>(), store_.template data<field::liquid_type>(),
-                bridge_count_.data(), bridge_.share, &wet_.types()};
+                bridge_count_.data(), held_.data(), bridge_.share, &wet_.types()};
     }
 
     /// What a bridge or suspension pair adds to its partner j: force, torque, a bridge and an
@@ -1345,11 +1368,15 @@ private:
 
     /// Bridge forces (eq. 3) after the dry contact forces: formed at contact between two solid
     /// particles of which one holds liquid and neither is a suspension, kept until the gap exceeds
-    /// the rupture distance; a particle's bridges share `bridge_share` of its liquid evenly.
+    /// the rupture distance. A bridge takes its liquid from the films when it forms (each side
+    /// `bridge_share` of its film over its bridges, at most what the film has not lent yet: see
+    /// bridge_rules::lend), keeps that volume while it lasts and gives each side its part back
+    /// when it ruptures; held_ counts what each particle has lent.
     /// The pairs run on the threads as the contact forces do (each owns a contiguous range of
     /// rows holding an equal share of the list entries; shares for partners beyond it are
     /// applied by their owner after a barrier: no atomics, a fixed order per thread count); the
-    /// wall and mesh bridges follow, serial.
+    /// wall and mesh bridges follow, serial; then, serial and in list order (the same for any
+    /// thread count), the liquid of the ruptured bridges is freed and the new ones take theirs.
     void bridge_forces() requires bridges {
         const std::size_t n = store_.size();
         const auto* x = store_.template data<field::position>();
@@ -1359,16 +1386,22 @@ private:
         auto* f = store_.template data<field::force>();
         bridge_count_.resize(n, 0);
         next_count_.assign(n, 0);
+        held_.resize(n, 0.0);
         if constexpr (suspensions) {
             coordination_.resize(n, 0);
             next_coordination_.assign(n, 0);
             suspension_pairs_ = 0;
         }
+        const std::size_t nt = use_threads(n) ? std::size_t(max_threads()) : 1;
+        pair_forming_.resize(std::max<std::size_t>(nt, 1));
+        freed_.resize(std::max<std::size_t>(nt, 1));
+        for (auto& v : pair_forming_) v.clear();
+        for (auto& v : freed_) v.clear();
+        wall_forming_.clear();
         const bridge_rules rules = bridge_rules_now();
         if (!use_threads(n)) {
-            suspension_pairs_ = bridge_rows(0, n, n, nullptr);
+            suspension_pairs_ = bridge_rows(0, n, n, nullptr, pair_forming_[0], freed_[0]);
         } else {
-            const std::size_t nt = std::size_t(max_threads());
             bridge_cross_.resize(nt);
             std::vector<std::size_t> pairs_of(nt, 0);
             WETDEM_OMP(parallel)
@@ -1376,7 +1409,7 @@ private:
                 const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
                 const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
                 bridge_cross_[id].clear();
-                pairs_of[id] = bridge_rows(lo, hi, hi, &bridge_cross_[id]);
+                pairs_of[id] = bridge_rows(lo, hi, hi, &bridge_cross_[id], pair_forming_[id], freed_[id]);
                 WETDEM_OMP(barrier)
                 for (std::size_t u = 0; u < k; ++u)
                     for (const auto& c : bridge_cross_[u])
@@ -1384,32 +1417,44 @@ private:
             }
             for (auto p : pairs_of) suspension_pairs_ += p;
         }
-        auto walls = [&](auto& list) {
-            for (auto& w : list) {
+        auto& freed = freed_walls_;
+        freed.clear();
+        auto walls = [&](auto& list, std::uint8_t kind) {
+            for (std::size_t wi = 0; wi < list.size(); ++wi) {
+                auto& w = list[wi];
                 const auto pose = w.shape.template pose<real>();
                 Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
                 const Eigen::Vector3d c = w.motion.centre(time_);
                 for (std::size_t q = 0; q < w.list.particle.size(); ++q) {
                     const std::size_t i = w.list.particle[q];
                     auto& b = w.list.bridged[q];
+                    auto& bv = w.list.bridge_volume[q];
+                    auto rupture = [&] {
+                        if (!b) return;
+                        if (bv > 0) freed.push_back({std::uint32_t(i), bv});
+                        b = 0;
+                        bv = 0;
+                    };
                     if constexpr (suspensions)
                         if (st[i] == std::uint8_t(liquid::state::suspension)) {
-                            b = 0;
+                            rupture();
                             if (!w.liquid_slip) suspension_wall(w, pose, i, c, fw, tw);
                             continue;
                         }
                     if (!(L[i] > 0) || !rules.can_bridge(i)) {
-                        b = 0;
+                        rupture();
                         continue;
                     }
                     const double gap = double(pose.distance(x[i])) - double(r[i]);
-                    if (gap <= 0) b = 1;
+                    const bool forming = gap <= 0 && !b;
+                    if (forming) b = 1;
                     if (!b) continue;
-                    const double v = rules.share(i);
+                    const double v = forming ? rules.lend(i) : bv;
                     if (!(gap < bridge_.law.rupture_distance_wall(double(r[i]), v))) {
-                        b = 0;
+                        rupture();
                         continue;
                     }
+                    if (forming) wall_forming_.push_back({kind, std::uint32_t(wi), std::uint32_t(q), std::uint32_t(i)});
                     const double F = rules.gamma(i) * bridge_.law.force_wall(double(r[i]), gap, v);
                     const vec3<real> nrm = pose.normal(x[i]);
                     const vec3<real> fi = real(-F) * nrm;  // towards the wall
@@ -1424,11 +1469,118 @@ private:
                 w.torque += tw;
             }
         };
-        walls(planes_);
-        walls(cylinders_);
+        walls(planes_, 0);
+        walls(cylinders_, 1);
         mesh_bridges(L, r, x, f, rules);
         bridge_count_.swap(next_count_);
         if constexpr (suspensions) coordination_.swap(next_coordination_);
+        settle_bridge_liquid();
+    }
+
+    /// The end of the bridge pass (serial, in list order): the liquid of the bridges that
+    /// ruptured goes back to the films it came from, then each new bridge takes its volume
+    /// (bridge_rules::lend with the bridges of this pass). A bridge that finds no liquid to
+    /// take (both films lent out) is not formed.
+    void settle_bridge_liquid() requires bridges {
+        if (recount_held_) {
+            recount_bridge_liquid();  // also frees what the vanished bridges held
+        } else {
+            // pairs in row order (the threads' lists in turn), then walls and meshes
+            for (const auto& fr : freed_)
+                for (const auto& [i, v] : fr) held_[i] = std::max(0.0, held_[i] - v);
+            for (const auto& [i, v] : freed_walls_) held_[i] = std::max(0.0, held_[i] - v);
+        }
+        const bridge_rules rules = bridge_rules_now();
+        auto take = [&](std::size_t i) {
+            const double v = rules.lend(i, bridge_count_[i]);
+            held_[i] += v;
+            return v;
+        };
+        const auto& partner = pairs_.topo.partner;
+        const auto& row = pairs_.topo.row;
+        for (const auto& forming : pair_forming_)
+            for (const std::uint32_t k : forming) {
+                // the row of entry k: the last row starting at or before it
+                const std::size_t i = std::size_t(std::upper_bound(row.begin(), row.end(), k) - row.begin()) - 1;
+                const std::size_t j = partner[k];
+                auto& bv = pairs_.bridge_volume[k];
+                bv.own = take(i);
+                bv.partner = take(j);
+                if (!(bv.total() > 0)) pairs_.bridged[k] = 0;  // no liquid to form it
+            }
+        for (const auto& e : wall_forming_) {
+            const double v = take(e.particle);
+            if (e.kind == 0) {
+                planes_[e.wall].list.bridge_volume[e.entry] = v;
+                if (!(v > 0)) planes_[e.wall].list.bridged[e.entry] = 0;
+            } else if (e.kind == 1) {
+                cylinders_[e.wall].list.bridge_volume[e.entry] = v;
+                if (!(v > 0)) cylinders_[e.wall].list.bridged[e.entry] = 0;
+            } else {
+                meshes_[e.wall].bridge_volume[e.entry] = v;  // 0: dropped below
+            }
+        }
+        if (!wall_forming_.empty() && wall_forming_.back().kind == 2)
+            for (auto& w : meshes_) {
+                std::size_t kept = 0;
+                for (std::size_t q = 0; q < w.bridged.size(); ++q)
+                    if (w.bridge_volume[q] > 0) {
+                        w.bridged[kept] = w.bridged[q];
+                        w.bridge_volume[kept++] = w.bridge_volume[q];
+                    }
+                w.bridged.resize(kept);
+                w.bridge_volume.resize(kept);
+            }
+    }
+
+    /// held_ and bridge_count_ from the lists: after a build (pairs dropped from the lists, a
+    /// new particle order), when a mesh bridge vanished unvisited.
+    void recount_bridge_liquid() requires bridges {
+        const std::size_t n = store_.size();
+        held_.assign(n, 0.0);
+        bridge_count_.assign(n, 0);
+        const auto& row = pairs_.topo.row;
+        const auto& partner = pairs_.topo.partner;
+        for (std::size_t i = 0; i + 1 < row.size() && i < n; ++i)
+            for (auto k = row[i]; k < row[i + 1]; ++k)
+                if (pairs_.bridged[k]) {
+                    held_[i] += pairs_.bridge_volume[k].own;
+                    held_[partner[k]] += pairs_.bridge_volume[k].partner;
+                    ++bridge_count_[i];
+                    ++bridge_count_[partner[k]];
+                }
+        auto walls = [&](const auto& list) {
+            for (const auto& w : list)
+                for (std::size_t q = 0; q < w.list.particle.size(); ++q)
+                    if (w.list.bridged[q]) {
+                        held_[w.list.particle[q]] += w.list.bridge_volume[q];
+                        ++bridge_count_[w.list.particle[q]];
+                    }
+        };
+        walls(planes_);
+        walls(cylinders_);
+        bool meshes = false;
+        for (const auto& w : meshes_) meshes = meshes || !w.bridged.empty();
+        if (meshes) {
+            const auto* id = store_.template data<field::id>();
+            std::vector<std::pair<std::uint64_t, std::uint32_t>> by_id(n);
+            for (std::size_t i = 0; i < n; ++i) by_id[i] = {id[i], std::uint32_t(i)};
+            std::sort(by_id.begin(), by_id.end());
+            for (auto& w : meshes_) {
+                std::size_t kept = 0;
+                for (std::size_t q = 0; q < w.bridged.size(); ++q) {
+                    const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair<std::uint64_t, std::uint32_t>{w.bridged[q], 0});
+                    if (it == by_id.end() || it->first != w.bridged[q]) continue;  // the particle is gone
+                    held_[it->second] += w.bridge_volume[q];
+                    ++bridge_count_[it->second];
+                    w.bridged[kept] = w.bridged[q];
+                    w.bridge_volume[kept++] = w.bridge_volume[q];
+                }
+                w.bridged.resize(kept);
+                w.bridge_volume.resize(kept);
+            }
+        }
+        recount_held_ = false;
     }
 
     /// Partner j's share of a pair, applied by j's owner.
@@ -1440,8 +1592,11 @@ private:
     }
 
     /// The bridge (and suspension) pairs of rows [i0, i1); shares for partners at or beyond
-    /// `own` go to `deferred` (all applied at once without). Returns the suspension pairs counted.
-    std::size_t bridge_rows(std::size_t i0, std::size_t i1, std::size_t own, std::vector<partner_share>* deferred) requires bridges {
+    /// `own` go to `deferred` (all applied at once without). Entries whose bridge formed go to
+    /// `forming`, the liquid of those that ruptured to `freed`. Returns the suspension pairs
+    /// counted.
+    std::size_t bridge_rows(std::size_t i0, std::size_t i1, std::size_t own, std::vector<partner_share>* deferred,
+                            std::vector<std::uint32_t>& forming, std::vector<std::pair<std::uint32_t, double>>& freed) requires bridges {
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
         const auto* L = store_.template data<field::liquid_volume>();
@@ -1460,10 +1615,18 @@ private:
             for (auto k = row[i]; k < row[i + 1]; ++k) {
                 const std::size_t j = partner[k];
                 auto& b = pairs_.bridged[k];
+                auto rupture = [&] {
+                    if (!b) return;
+                    auto& bv = pairs_.bridge_volume[k];
+                    if (bv.own > 0) freed.push_back({std::uint32_t(i), bv.own});
+                    if (bv.partner > 0) freed.push_back({std::uint32_t(j), bv.partner});
+                    b = 0;
+                    bv = bridge_liquid{};
+                };
                 if constexpr (suspensions)
                     if (st[i] == std::uint8_t(liquid::state::suspension) &&
                         st[j] == std::uint8_t(liquid::state::suspension)) {
-                        b = 0;
+                        rupture();
                         partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 0, 0};
                         if (suspension_pair(i, j, c)) {
                             ++suspension_pairs;
@@ -1472,18 +1635,22 @@ private:
                         continue;
                     }
                 if (!(L[i] > 0 || L[j] > 0) || !rules.can_bridge(i) || !rules.can_bridge(j)) {
-                    b = 0;
+                    rupture();
                     continue;
                 }
                 const vec3<real> d = x[j] - x[i];
                 const double dist = double(d.norm()), gap = dist - double(r[i] + r[j]);
-                if (gap <= 0) b = 1;
+                const bool fresh = gap <= 0 && !b;
+                if (fresh) b = 1;
                 if (!b) continue;
-                const double v = rules.share(i) + rules.share(j);
+                // the bridge's liquid: what it took when it formed (in the pass it forms, what it
+                // is about to take)
+                const double v = fresh ? rules.lend(i) + rules.lend(j) : pairs_.bridge_volume[k].total();
                 if (!(gap < bridge_.law.rupture_distance(double(r[i]), double(r[j]), v))) {
-                    b = 0;
+                    rupture();
                     continue;
                 }
+                if (fresh) forming.push_back(std::uint32_t(k));
                 // gamma of the liquids at the contact: the mean of the two (a dry side has none)
                 const double g = L[i] > 0 && L[j] > 0 ? 0.5 * (rules.gamma(i) + rules.gamma(j)) : (L[i] > 0 ? rules.gamma(i) : rules.gamma(j));
                 const double F = g * bridge_.law.force(double(r[i]), double(r[j]), gap, v);
@@ -1523,22 +1690,33 @@ private:
     /// Sphere-wall bridges to the mesh walls: one bridge per (particle, mesh), to the nearest
     /// point of the mesh (a grain by a faceted wall wets it at one place). Formed at contact, kept
     /// until the gap to the nearest feature exceeds the rupture distance; the bridged particles'
-    /// ids are kept per mesh (sorted), so the bridge survives list rebuilds and re-sorting. The
-    /// reaction enters the mesh's force, torque and power.
+    /// ids are kept per mesh (sorted) with each bridge's liquid, so the bridge survives list
+    /// rebuilds and re-sorting. The reaction enters the mesh's force, torque and power.
     void mesh_bridges(const auto* L, const auto* r, const auto* x, auto* f, const bridge_rules& rules) requires bridges {
         if (meshes_.empty()) return;
         const auto* id = store_.template data<field::id>();
         [[maybe_unused]] const auto* st = store_.template data<field::moisture_state>();
         std::array<geometry::mesh_contact, geometry::mesh_contact_capacity> found;
-        for (auto& w : meshes_) {
+        auto& freed = freed_walls_;
+        for (std::size_t wi = 0; wi < meshes_.size(); ++wi) {
+            auto& w = meshes_[wi];
             const auto pose = w.pose(time_);
             const auto vel = w.velocity(time_);
             Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
             w.bridged_next.clear();
+            std::size_t visited = 0;  // of the old bridges (any not visited vanished: recount)
             for (std::size_t ci = 0; ci < w.candidates.size(); ++ci) {
                 const std::uint32_t i = w.candidates[ci];
+                const auto at = std::lower_bound(w.bridged.begin(), w.bridged.end(), id[i]);
+                const bool was = at != w.bridged.end() && *at == id[i];
+                const double held = was ? w.bridge_volume[std::size_t(at - w.bridged.begin())] : 0.0;
+                visited += was;
+                auto rupture = [&] {
+                    if (was && held > 0) freed.push_back({i, held});
+                };
                 if constexpr (suspensions)
                     if (st[i] == std::uint8_t(liquid::state::suspension)) {
+                        rupture();
                         // eq. (4) against the nearest feature the outer sphere overlaps (one
                         // layer per (particle, mesh), as for the bridges)
                         const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
@@ -1552,20 +1730,24 @@ private:
                                            vec3<double>((vel.v + vel.w.cross(cp - vel.p)).eval()), vec3<double>(cp), vel.p, fw, tw);
                         continue;
                     }
-                if (!(L[i] > 0) || !rules.can_bridge(i)) continue;
-                const double ri = double(r[i]), v = rules.share(i);
-                const double rupture = bridge_.law.rupture_distance_wall(ri, v);
+                if (!(L[i] > 0) || !rules.can_bridge(i)) {
+                    rupture();
+                    continue;
+                }
+                const double ri = double(r[i]), v = was ? held : rules.lend(i);
+                const double rupture_gap = bridge_.law.rupture_distance_wall(ri, v);
                 const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
-                const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, ri + rupture, found), found.size());
-                if (nc == 0) continue;
+                const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, ri + rupture_gap, found), found.size());
                 std::size_t best = 0;
                 for (std::size_t c = 1; c < nc; ++c)
                     if (found[c].distance < found[best].distance) best = c;
-                const double gap = found[best].distance - ri;
-                const bool was = std::binary_search(w.bridged.begin(), w.bridged.end(), id[i]);
+                const double gap = nc > 0 ? found[best].distance - ri : std::numeric_limits<double>::infinity();
                 if (!(gap <= 0) && !was) continue;  // forms only at contact
-                if (!(gap < rupture)) continue;     // ruptured
-                w.bridged_next.push_back(id[i]);
+                if (!(gap < rupture_gap)) {          // ruptured
+                    rupture();
+                    continue;
+                }
+                w.bridged_next.push_back({id[i], was ? held : -1.0, i});  // -1: forming, its liquid to take
                 const double F = rules.gamma(i) * bridge_.law.force_wall(ri, gap, v);
                 const Eigen::Vector3d fi = -F * found[best].normal.eigen();  // towards the wall
                 f[i] += vec3<real>(fi.cast<real>().eval());
@@ -1573,14 +1755,22 @@ private:
                 tw += (found[best].point.eigen() - vel.p).cross(-fi);
                 ++next_count_[i];
             }
-            std::sort(w.bridged_next.begin(), w.bridged_next.end());
-            w.bridged.swap(w.bridged_next);
+            if (visited < w.bridged.size()) recount_held_ = true;
+            std::sort(w.bridged_next.begin(), w.bridged_next.end(), [](const mesh_bridge& a, const mesh_bridge& b) { return a.id < b.id; });
+            w.bridged.resize(w.bridged_next.size());
+            w.bridge_volume.resize(w.bridged_next.size());
+            for (std::size_t q = 0; q < w.bridged_next.size(); ++q) {
+                w.bridged[q] = w.bridged_next[q].id;
+                w.bridge_volume[q] = std::max(0.0, w.bridged_next[q].volume);
+            }
+            // the forming ones, by particle index for the serial settling (entries are final now)
+            for (std::size_t q = 0; q < w.bridged_next.size(); ++q)
+                if (w.bridged_next[q].volume < 0) wall_forming_.push_back({2, std::uint32_t(wi), std::uint32_t(q), w.bridged_next[q].particle});
             w.force += fw;
             w.torque += tw;
             w.power = -(w.force.dot(vel.v) + w.torque.dot(vel.w));
         }
     }
-
     /// Eq. (4) on one pair of suspension particles whose outer spheres overlap: the Bingham
     /// shear force F = -c v_t, |F| = 4 pi r^2 tau(|v_t| / h) / (phi k) (contact/bingham.hpp), with
     /// r = 2 r_i r_j / (r_i + r_j), h the liquid layer between the cores (films minus overlap,
@@ -1693,6 +1883,22 @@ private:
     double suspension_m_ = 1.0, suspension_h_min_ = 1e-5, suspension_contacts_ = 12;
     /// Bridges per particle (this pass and the last).
     std::vector<std::uint32_t> bridge_count_, next_count_;
+    /// Liquid each particle has lent to its bridges (m^3; recounted from the lists at each build).
+    std::vector<double> held_;
+    /// Bridges formed in this pass, their liquid still to lend: pair entries (per thread) and
+    /// wall entries (kind 0 plane, 1 cylinder, 2 mesh; wall; entry).
+    std::vector<std::vector<std::uint32_t>> pair_forming_;
+    struct wall_forming {
+        std::uint8_t kind;
+        std::uint32_t wall, entry;
+        std::uint32_t particle;
+    };
+    std::vector<wall_forming> wall_forming_;
+    /// Liquid freed by bridges that ruptured in this pass (particle, volume): pairs per thread,
+    /// then the wall and mesh bridges.
+    std::vector<std::vector<std::pair<std::uint32_t, double>>> freed_;
+    std::vector<std::pair<std::uint32_t, double>> freed_walls_;
+    bool recount_held_ = false;  ///< a mesh bridge vanished unvisited: recount held_
 
     // ------------------------------------------------------------------ liquid transfer
     /// Appends a liquid particle (core 0) with the given liquid quanta; returns its index.
@@ -1714,7 +1920,12 @@ private:
     /// liquid particles and insertion of injected ones; lists are rebuilt when either happened.
     void transfer_pass() requires wet {
         const double dt = *dt_ * double(wet_.interval());
-        const auto res = wet_.pass(store_, pairs_, gravity_, dt);
+        const double* held = nullptr;  // liquid lent to bridges: transfer cannot move it
+        if constexpr (bridges) {
+            held_.resize(store_.size(), 0.0);
+            held = held_.data();
+        }
+        const auto res = wet_.pass(store_, pairs_, gravity_, dt, held);
         // growth since the build enters each particle's own bound (tracks_growth) when the lists
         // are Verlet lists; otherwise the bounded sum of each pass's largest growth
         if constexpr (!tracks_growth) growth_ += res.growth;
@@ -2245,6 +2456,11 @@ private:
         std::uint32_t feature;
         state_type state;
     };
+    struct mesh_bridge {  ///< scratch of the mesh bridge pass
+        std::uint64_t id;
+        double volume;
+        std::uint32_t particle;
+    };
     struct mesh_wall {
         geometry::triangle_mesh mesh;
         geometry::motion_si motion;
@@ -2259,7 +2475,9 @@ private:
         }
         geometry::rigid_transform built{geometry::rigid_transform::identity()};
         std::vector<mesh_contact_state> history{}, next{};
-        std::vector<std::uint64_t> bridged{}, bridged_next{};  ///< ids of particles bridged to it (sorted)
+        std::vector<std::uint64_t> bridged{};  ///< ids of particles bridged to it (sorted)
+        std::vector<double> bridge_volume{};   ///< the liquid each of those bridges holds (m^3)
+        std::vector<mesh_bridge> bridged_next{};  ///< scratch of the mesh bridge pass
         std::string name{};
         Eigen::Vector3d force{Eigen::Vector3d::Zero()}, torque{Eigen::Vector3d::Zero()};
         std::optional<geometry::planetary_si> planet{};  ///< a planetary tool instead of `motion`

@@ -230,7 +230,8 @@ public:
 
     // ------------------------------------------------------------------ the transfer pass
     template <class Store, class Pairs>
-    pass_result pass(Store& s, const Pairs& pairs, const Eigen::Vector3d& gravity, double dt) {
+    /// `held`: per particle, liquid it may not give (lent to liquid bridges), or null.
+    pass_result pass(Store& s, const Pairs& pairs, const Eigen::Vector3d& gravity, double dt, const double* held = nullptr) {
         const std::size_t n = s.size();
         pass_result res;
         removed_.clear();
@@ -282,7 +283,8 @@ public:
         for (auto& p : props_) {
             if (!(p.flow > 0)) continue;
             double scale = 1;
-            if (out_[p.g] > double(L[p.g])) scale = std::min(scale, double(L[p.g]) / out_[p.g]);
+            const double spare = held ? std::max(0.0, double(L[p.g]) - held[p.g]) : double(L[p.g]);
+            if (out_[p.g] > spare) scale = std::min(scale, spare / out_[p.g]);
             if (!p.is_union) {
                 const double room = std::max(0.0, double(cap[p.r]) - double(L[p.r]));
                 if (in_[p.r] > room) scale = std::min(scale, room / in_[p.r]);
