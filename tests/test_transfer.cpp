@@ -425,7 +425,8 @@ TEST_CASE("bridges: two moist grains pulled apart feel Mikami's force until the 
 
 TEST_CASE("bridges: a bridge keeps the liquid it took when it formed and gives it back when it ruptures") {
     // i and j part; k hits j while the i-j bridge stands. The i-j bridge keeps V = 0.5 (L + L)
-    // (Mikami's force at every gap); j lends the new bridge 0.5 L / 2 (two bridges), k 0.5 L.
+    // (Mikami's force at every gap); j's share (0.5 L) is lent to it, so the new bridge holds
+    // k's 0.5 L only.
     bridge_setup b;
     const double L = 1e-10;
     const auto i = b.moist(0, 0, -1.0, 0, L), j = b.moist(2.0002e-3, 0, 0.5, 0, L);
@@ -448,7 +449,7 @@ TEST_CASE("bridges: a bridge keeps the liquid it took when it formed and gives i
         const double gij = (x[jj] - x[ii]).norm() - 2 * R0, gjk = (x[kk] - x[jj]).norm() - 2 * R0;
         if (b.s.bridge_count() == 2) {
             both = true;
-            lent_right = b.s.liquid_in_bridges(ii) == 0.5 * Li && b.s.liquid_in_bridges(jj) == 0.5 * Lj + 0.25 * Lj &&
+            lent_right = b.s.liquid_in_bridges(ii) == 0.5 * Li && b.s.liquid_in_bridges(jj) == 0.5 * Lj &&
                          b.s.liquid_in_bridges(kk) == 0.5 * Lk;
             // i's only force is the i-j bridge; k's only force the j-k bridge (once they parted)
             if (gij > 0 && gij < 0.98 * std::cbrt(L)) {
@@ -456,8 +457,8 @@ TEST_CASE("bridges: a bridge keeps the liquid it took when it formed and gives i
                 worst_ij = std::max(worst_ij, std::abs(double(p.column<field::force>()[ii][0]) - expect) / expect);
                 ++samples_ij;
             }
-            if (gjk > 0 && gjk < 0.98 * std::cbrt(0.75 * L)) {
-                const double expect = mikami_equal(R0, gjk, 0.5 * Lk + 0.25 * Lj, gamma, 0.0);
+            if (gjk > 0 && gjk < 0.98 * std::cbrt(0.5 * L)) {
+                const double expect = mikami_equal(R0, gjk, 0.5 * Lk, gamma, 0.0);
                 worst_jk = std::max(worst_jk, std::abs(double(-p.column<field::force>()[kk][0]) - expect) / expect);
                 ++samples_jk;
             }

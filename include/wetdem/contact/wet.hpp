@@ -37,8 +37,9 @@ struct parameters {
     contact::bridge::force_law law = contact::bridge::force_law::mikami;
     contact::bridge::rupture_law rupture = contact::bridge::rupture_law::lian;
     /// Share of a particle's liquid that its bridges hold. A bridge of particles i and j takes,
-    /// when it forms, V = v_i + v_j with v_i = min(share L_i / n_i, what i has not lent yet),
-    /// n_i the bridges of i in that step, keeps V while it lasts and gives each side its v back
+    /// when it forms, V = v_i + v_j with v_i = min(share L_i / n_i, share L_i - what i has lent
+    /// already), n_i the bridges of i in that step: a particle's bridges together never hold
+    /// more than the share. It keeps V while it lasts and gives each side its v back
     /// when it ruptures. The lent liquid stays in the particles' liquid_volume and mass (the
     /// transfer ledger is not changed), but transfer cannot move it (scene::liquid_in_bridges).
     double bridge_share = 0.5;

@@ -1339,11 +1339,12 @@ private:
             return core[i] > 0 && st[i] != std::uint8_t(liquid::state::suspension);
         }
         /// The liquid a new bridge takes from i: `bridge_share` of its film over its bridges
-        /// (`count`), at most what the film has not lent to other bridges yet.
+        /// (`bridges_of_i`), at most what of that share the film has not lent yet (its bridges
+        /// together never hold more than the share).
         double lend(std::size_t i, std::uint32_t bridges_of_i) const noexcept {
             if (!(L[i] > 0)) return 0.0;
-            const double spare = std::max(0.0, double(L[i]) - held[i]);
-            return std::min(spare, share_fraction * double(L[i]) / double(std::max<std::uint32_t>(1, bridges_of_i)));
+            const double share = share_fraction * double(L[i]);
+            return std::clamp(std::min(share - held[i], share / double(std::max<std::uint32_t>(1, bridges_of_i))), 0.0, share);
         }
         /// The same with i's bridges of the last pass (a bridge's volume in the pass it forms).
         double lend(std::size_t i) const noexcept { return lend(i, count[i] + 1); }
@@ -1450,6 +1451,10 @@ private:
                     if (forming) b = 1;
                     if (!b) continue;
                     const double v = forming ? rules.lend(i) : bv;
+                    if (forming && !(v > 0)) {  // no liquid left to lend: no bridge
+                        b = 0;
+                        continue;
+                    }
                     if (!(gap < bridge_.law.rupture_distance_wall(double(r[i]), v))) {
                         rupture();
                         continue;
@@ -1646,6 +1651,10 @@ private:
                 // the bridge's liquid: what it took when it formed (in the pass it forms, what it
                 // is about to take)
                 const double v = fresh ? rules.lend(i) + rules.lend(j) : pairs_.bridge_volume[k].total();
+                if (fresh && !(v > 0)) {  // no liquid left to lend: no bridge
+                    b = 0;
+                    continue;
+                }
                 if (!(gap < bridge_.law.rupture_distance(double(r[i]), double(r[j]), v))) {
                     rupture();
                     continue;
@@ -1743,6 +1752,7 @@ private:
                     if (found[c].distance < found[best].distance) best = c;
                 const double gap = nc > 0 ? found[best].distance - ri : std::numeric_limits<double>::infinity();
                 if (!(gap <= 0) && !was) continue;  // forms only at contact
+                if (!was && !(v > 0)) continue;      // no liquid left to lend
                 if (!(gap < rupture_gap)) {          // ruptured
                     rupture();
                     continue;
