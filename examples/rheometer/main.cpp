@@ -51,7 +51,8 @@ const char* help = R"(usage: rheometer [options]          (SI units)
   --packing PHI           outer-sphere packing fraction at the start (default 0.55)
   --density RHO           particle density (kg/m^3, default 2000)
   --youngs E              Young's modulus of the particles (Pa, default 2e4)
-  --regularisation M      Papanastasiou m (s; default 5 / the slowest contact shear rate)
+  --regularisation M      Papanastasiou m (s; default 5 / the slowest contact shear rate, taken
+                          as 0.5 d/h times the interior's shear rate, 0.35 of the slowest rate)
   --turn outer|inner      which cylinder turns (default outer: the centrifugal force then presses
                           the grains onto the driving wall instead of pulling them off it)
   --no-compensation       contacts get the wanted tau0 and mu_p as they are
@@ -62,7 +63,8 @@ const char* help = R"(usage: rheometer [options]          (SI units)
 Output: one JSON object: rates (nominal), shear_rate and shear_stress (measured, one point per
 rate whose gap interior flows: the shear rate across the interior and the stress at its mean
 radius, 1/s and Pa), rate_of_point (the nominal rate of each point), unyielded_rates (rates
-left out: part of the interior did not flow), yield_stress and plastic_viscosity (fitted to the
+left out: part of the interior did not flow), creeping_rates (rates left out: the regularised
+yield term has not reached tau0 at the contacts, m gammadot_c < 4), yield_stress and plastic_viscosity (fitted to the
 interior's turning with the Reiner-Riwlin relation of a Bingham fluid), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
 plastic_viscosity_error (relative), contact_yield_stress, contact_plastic_viscosity,
 F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
@@ -94,6 +96,13 @@ std::pair<double, double> isotropic_spinning_factors(int n = 800) {
     }
     return {3 * fy / wsum, 3 * fv / wsum};
 }
+
+/// The interior's shear rate over the nominal one (outer cylinder turning): the walls slip.
+constexpr double interior_share = 0.35;
+/// A point is on the flow curve only where the regularised yield term has reached
+/// 1 - e^-creep_reach of tau0 at the contacts (m gammadot_c >= creep_reach); below, the law
+/// creeps and the stress falls short of tau0 + mu_p gammadot.
+constexpr double creep_reach = 4.0;
 
 struct geometry_si {
     double rc, d_mean, r_in, r_out, height;
@@ -300,10 +309,11 @@ int main(int argc, char** argv) try {
     const auto [f_tau, f_mu] = isotropic_spinning_factors();
     const double F_tau = f_tau * st.sum_Ad / 3, F_mu = f_mu * st.sum_Ad2h / 3;
     const double tau0_c = compensate ? tau0 / F_tau : tau0, mu_c = compensate ? mu_p / F_mu : mu_p;
-    // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contact shear rate
-    // (about half the slowest nominal rate times d/h, the contacts spinning with the flow)
+    // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contact shear rate,
+    // about half the interior's shear rate times d/h (the contacts spinning with the flow); the
+    // interior shears at about 0.35 of the nominal rate (the walls slip)
     const double slowest = *std::min_element(rates.begin(), rates.end());
-    if (!(m_reg > 0)) m_reg = 5.0 / (0.5 * slowest * st.mean_dh);
+    if (!(m_reg > 0)) m_reg = 5.0 / (0.5 * interior_share * slowest * st.mean_dh);
     // The viscous step limit of this packing: the contacts' damping c = A (mu_c + m tau0_c) / h
     // (the stiffest slope of the regularised law) summed over a particle's contacts, with 1/m +
     // r^2/I = 3.5/m per particle and both partners moving (Gershgorin): dt < 2 m / (7 sum c).
@@ -322,7 +332,7 @@ int main(int argc, char** argv) try {
               << st.packing << "\n";
     const double gap = g.r_out - g.r_in;
     const int nbins = int(std::round(gap / g.d_mean));
-    std::vector<double> point_rate, point_gd, point_tau, unyielded, rr_dw, rr_x, rr_l;
+    std::vector<double> point_rate, point_gd, point_tau, unyielded, creeping, rr_dw, rr_x, rr_l;
     std::size_t steps = 0;
     for (double rate : rates) {
         // the nominal rate is the wall speed over the gap
@@ -351,11 +361,9 @@ int main(int argc, char** argv) try {
         }
         steps += n;
         torque /= samples;
-        {
-            const structure fs = measure_structure(s, g, h_min);
-            std::cerr << "  flowing: k " << fs.mean_k << ", d/h " << fs.mean_dh << ", F_tau " << f_tau * fs.sum_Ad / 3
-                      << ", F_mu " << f_mu * fs.sum_Ad2h / 3 << "\n";
-        }
+        const structure fs = measure_structure(s, g, h_min);
+        std::cerr << "  flowing: k " << fs.mean_k << ", d/h " << fs.mean_dh << ", F_tau " << f_tau * fs.sum_Ad / 3
+                  << ", F_mu " << f_mu * fs.sum_Ad2h / 3 << "\n";
         if (verbose)
             for (int b = 0; b < nbins; ++b)
                 std::cerr << "  bin " << b << " rho " << rho_sum[b] / cnt[b] << " omega " << w_sum[b] / cnt[b]
@@ -379,7 +387,12 @@ int main(int argc, char** argv) try {
                 const double ra = rho_sum[b] / cnt[b], rb = rho_sum[b + 1] / cnt[b + 1];
                 if (!(std::abs(0.5 * (ra + rb) * (wb - wa) / (rb - ra)) > 0.2 * gd)) flows = false;
             }
-            if (flows) {
+            // the contacts' shear rate, about half the interior's times d/h (flowing packing)
+            const double reach = m_reg * 0.5 * gd * fs.mean_dh;
+            std::cerr << "  interior shear rate " << gd << " 1/s, stress " << tau << " Pa, m gammadot_c " << reach << "\n";
+            if (flows && !(reach >= creep_reach)) {
+                creeping.push_back(rate);
+            } else if (flows) {
                 point_rate.push_back(rate);
                 point_gd.push_back(gd);
                 point_tau.push_back(tau);
@@ -416,6 +429,7 @@ int main(int argc, char** argv) try {
         .add("shear_stress", point_tau)
         .add("rate_of_point", point_rate)
         .add("unyielded_rates", unyielded)
+        .add("creeping_rates", creeping)
         .add("yield_stress", tau_fit)
         .add("plastic_viscosity", mu_fit)
         .add("wanted_yield_stress", tau0)
