@@ -29,6 +29,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "../common/cli.hpp"
+#include "../common/phases.hpp"
 #include "../common/resume.hpp"
 #include "concrete_mixer.hpp"
 
@@ -81,17 +82,6 @@ double gravel_lacey(const Scene& s, double h, std::uint16_t gravel) {
     }
     const auto& x = p.template column<field::position>();
     return analysis::lacey_index(std::span(x.data(), p.size()), std::span<const double>(a), std::span<const double>(t), {h});
-}
-
-/// The parts of the step as fractions of their total (scene::phase_seconds()).
-template <class Phases>
-std::string time_shares(const Phases& p) {
-    const double t = std::max(1e-300, p.total());
-    std::ostringstream o;
-    o << "{\"integrate\": " << p.integrate / t << ", \"neighbours\": " << p.neighbours / t
-      << ", \"contacts\": " << p.contacts / t << ", \"meshes\": " << p.meshes / t << ", \"bridges\": " << p.bridges / t
-      << ", \"transfer\": " << p.transfer / t << "}";
-    return o.str();
 }
 
 }  // namespace
@@ -307,7 +297,7 @@ int main(int argc, char** argv) {
             .add("rebuilds_by_droplets", s.rebuild_causes().liquid_particles)
             .add("list_entries_per_particle", double(s.pairs().size()) / double(std::max<std::size_t>(1, s.size())))
             .add("wall_seconds", wall_s)
-            .add_raw("time_shares", time_shares(s.phase_seconds()));
+            .add_raw("time_shares", examples::time_shares(s.phase_seconds(), s.phase_seconds().total()));
         std::cout << j.str() << std::endl;
     } catch (const std::exception& e) {
         std::cerr << e.what() << "\n";

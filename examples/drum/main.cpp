@@ -12,6 +12,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "../common/cli.hpp"
+#include "../common/phases.hpp"
 
 namespace {
 const char* help = R"(usage: drum [options]
@@ -103,10 +104,6 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
     const auto t0 = std::chrono::steady_clock::now();
     s.run(std::size_t(steps));
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto ph = s.phase_seconds();
-    std::ostringstream shares;
-    shares << "{\"integrate\": " << ph.integrate / secs << ", \"neighbours\": " << ph.neighbours / secs
-           << ", \"contacts\": " << ph.contacts / secs << ", \"meshes\": " << ph.meshes / secs << "}";
     wetdem::examples::json_object j;
     j.add("particles", s.size())
         .add("steps", std::size_t(steps))
@@ -119,7 +116,7 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
         .add("list_entries_per_particle", double(s.pairs().size()) / double(s.size()))
         .add("threads", max_threads())
         .add("walls", stl.empty() ? "analytic" : "mesh")
-        .add_raw("time_shares", shares.str());
+        .add_raw("time_shares", wetdem::examples::time_shares(s.phase_seconds(), secs));
     std::cout << j.str() << std::endl;
     return 0;
 }

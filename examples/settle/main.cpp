@@ -7,6 +7,7 @@
 #include <wetdem/wetdem.hpp>
 
 #include "../common/cli.hpp"
+#include "../common/phases.hpp"
 
 namespace {
 const char* help = R"(usage: settle --data FILE [options]
@@ -28,7 +29,9 @@ gravity 9.81 m/s^2 along -z, dt = 5e-6 s, Verlet skin 0.2 mm.
 
 Output keys: particles, steps, loop_seconds (time-stepping loop only), particle_steps_per_second,
 kinetic_energy (translational, J, at the end), mean_contacts (particle-particle contacts per
-particle at the end, as LAMMPS' contact/atom), rebuilds (neighbour-list builds), threads.
+particle at the end, as LAMMPS' contact/atom), rebuilds (neighbour-list builds), threads,
+list_entries_per_particle, precision, time_shares (fractions of the loop: integrate,
+neighbours, contacts, meshes, bridges, transfer).
 )";
 
 template <class Real>
@@ -74,7 +77,8 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
         .add("rebuilds", s.rebuilds())
         .add("list_entries_per_particle", double(s.pairs().size()) / double(s.size()))
         .add("threads", max_threads())
-        .add("precision", std::string(sizeof(Real) == 4 ? "float" : "double"));
+        .add("precision", std::string(sizeof(Real) == 4 ? "float" : "double"))
+        .add_raw("time_shares", examples::time_shares(s.phase_seconds(), secs));
     std::cout << j.str() << std::endl;
     return 0;
 }
