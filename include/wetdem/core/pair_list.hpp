@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "parallel.hpp"
+
 namespace wetdem {
 
 /// Topology only: what a neighbour search produces.
@@ -65,7 +67,8 @@ public:
             next_volume_.assign(fresh.size(), bridge_liquid{});
         }
         const std::size_t n = std::min(fresh.rows(), topo.rows());
-        for (std::size_t i = 0; i < n; ++i) {
+        // rows are independent: on the threads for large lists
+        parallel_for(n, [&](std::size_t i) {
             const std::uint32_t a0 = topo.row[i], ae = topo.row[i + 1];
             for (std::uint32_t b = fresh.row[i]; b < fresh.row[i + 1]; ++b) {
                 const auto pb = fresh.partner[b];
@@ -82,7 +85,7 @@ public:
                         break;
                     }
             }
-        }
+        });
         closed.swap(next_closed_);
         if constexpr (Stored) state.swap(next_state_);
         if constexpr (Bridged) {

@@ -1190,18 +1190,19 @@ private:
         const auto& x = col<field::position>();
         const auto& r = col<field::radius>();
         gap_scratch_.resize(t.size());
-        for (std::size_t i = 0; i < t.rows(); ++i) {
+        float* gap = gap_scratch_.data();
+        parallel_for(t.rows(), [&](std::size_t i) {  // rows are independent
             const auto b = t.row[i], e = t.row[i + 1];
             for (auto k = b; k < e; ++k) {
                 const auto j = t.partner[k];
-                gap_scratch_[k] = float(double((x[i] - x[j]).norm()) - double(r[i] + r[j]));
+                gap[k] = float(double((x[i] - x[j]).norm()) - double(r[i] + r[j]));
             }
             for (auto u = b + 1; u < e; ++u)
-                for (auto w = u; w > b && gap_scratch_[w - 1] > gap_scratch_[w]; --w) {
-                    std::swap(gap_scratch_[w - 1], gap_scratch_[w]);
+                for (auto w = u; w > b && gap[w - 1] > gap[w]; --w) {
+                    std::swap(gap[w - 1], gap[w]);
                     std::swap(t.partner[w - 1], t.partner[w]);
                 }
-        }
+        });
         pairs_.gap.swap(gap_scratch_);
     }
 
@@ -1409,8 +1410,19 @@ private:
             {
                 const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
                 const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
-                bridge_cross_[id].clear();
-                pairs_of[id] = bridge_rows(lo, hi, hi, &bridge_cross_[id], pair_forming_[id], freed_[id]);
+                {
+                    // the thread's own vector objects (no false sharing of their sizes)
+                    std::vector<partner_share> cross = std::move(bridge_cross_[id]);
+                    std::vector<std::uint32_t> forming = std::move(pair_forming_[id]);
+                    std::vector<std::pair<std::uint32_t, double>> freed = std::move(freed_[id]);
+                    cross.clear();
+                    forming.clear();
+                    freed.clear();
+                    pairs_of[id] = bridge_rows(lo, hi, hi, &cross, forming, freed);
+                    bridge_cross_[id] = std::move(cross);
+                    pair_forming_[id] = std::move(forming);
+                    freed_[id] = std::move(freed);
+                }
                 WETDEM_OMP(barrier)
                 for (std::size_t u = 0; u < k; ++u)
                     for (const auto& c : bridge_cross_[u])
@@ -2248,8 +2260,14 @@ private:
             WETDEM_OMP(single)
             used = int(k);
             const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
-            cross_[id].clear();
-            pair_rows(lo, hi, hi, *batches_[id], &cross_[id]);
+            {
+                // the thread's own vector object (its buffer reused): pushing through cross_[id]
+                // would write its size next to the other threads' (false sharing)
+                std::vector<cross_share> cross = std::move(cross_[id]);
+                cross.clear();
+                pair_rows(lo, hi, hi, *batches_[id], &cross);
+                cross_[id] = std::move(cross);
+            }
             WETDEM_OMP(barrier)
             for (std::size_t u = 0; u < k; ++u)
                 for (const auto& c : cross_[u])

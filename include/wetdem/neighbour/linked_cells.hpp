@@ -85,8 +85,13 @@ struct linked_cells : rebuilt_every_step {
         {
             const std::size_t k = std::size_t(num_threads()), t = std::size_t(thread_id());
             const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
-            parts_[t].clear();
-            rows(s, extra, lo, hi, out.row.data(), parts_[t], bufs_[t]);
+            // the thread's own vector objects (their buffers reused): pushing through
+            // parts_[t] would write its size next to the other threads' (false sharing)
+            std::vector<std::uint32_t> part = std::move(parts_[t]), buf = std::move(bufs_[t]);
+            part.clear();
+            rows(s, extra, lo, hi, out.row.data(), part, buf);
+            parts_[t] = std::move(part);
+            bufs_[t] = std::move(buf);
             WETDEM_OMP(barrier)
             WETDEM_OMP(single)
             {
