@@ -38,7 +38,8 @@
 
 namespace wetdem::io {
 
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+/// 3: the liquid each bridge holds (per list entry) and each particle's lent sum.
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 
 namespace detail {
 inline constexpr char checkpoint_magic[8] = {'W', 'E', 'T', 'D', 'E', 'M', 'C', 'K'};
