@@ -10,6 +10,14 @@
 
 namespace wetdem {
 
+/// A thread's own object in a per-thread array (index it by thread id), on cache lines of its
+/// own: a thread growing its vector writes the vector's size, and two threads' sizes in one line
+/// would make each write stall the other (false sharing).
+template <class T>
+struct alignas(64) thread_slot {
+    T value{};
+};
+
 /// True when a loop over n particles should run on several threads.
 inline bool use_threads(std::size_t n) noexcept { return n >= parallel_min_particles && max_threads() > 1; }
 

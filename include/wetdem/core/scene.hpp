@@ -1395,37 +1395,28 @@ private:
             suspension_pairs_ = 0;
         }
         const std::size_t nt = use_threads(n) ? std::size_t(max_threads()) : 1;
-        pair_forming_.resize(std::max<std::size_t>(nt, 1));
-        freed_.resize(std::max<std::size_t>(nt, 1));
-        for (auto& v : pair_forming_) v.clear();
-        for (auto& v : freed_) v.clear();
+        bridge_threads_.resize(nt);
+        for (auto& t : bridge_threads_) {
+            t.value.cross.clear();
+            t.value.forming.clear();
+            t.value.freed.clear();
+        }
         wall_forming_.clear();
         const bridge_rules rules = bridge_rules_now();
         if (!use_threads(n)) {
-            suspension_pairs_ = bridge_rows(0, n, n, nullptr, pair_forming_[0], freed_[0]);
+            auto& mine = bridge_threads_[0].value;
+            suspension_pairs_ = bridge_rows(0, n, n, nullptr, mine.forming, mine.freed);
         } else {
-            bridge_cross_.resize(nt);
             std::vector<std::size_t> pairs_of(nt, 0);
             WETDEM_OMP(parallel)
             {
                 const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
                 const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
-                {
-                    // the thread's own vector objects (no false sharing of their sizes)
-                    std::vector<partner_share> cross = std::move(bridge_cross_[id]);
-                    std::vector<std::uint32_t> forming = std::move(pair_forming_[id]);
-                    std::vector<std::pair<std::uint32_t, double>> freed = std::move(freed_[id]);
-                    cross.clear();
-                    forming.clear();
-                    freed.clear();
-                    pairs_of[id] = bridge_rows(lo, hi, hi, &cross, forming, freed);
-                    bridge_cross_[id] = std::move(cross);
-                    pair_forming_[id] = std::move(forming);
-                    freed_[id] = std::move(freed);
-                }
+                auto& mine = bridge_threads_[id].value;
+                pairs_of[id] = bridge_rows(lo, hi, hi, &mine.cross, mine.forming, mine.freed);
                 WETDEM_OMP(barrier)
                 for (std::size_t u = 0; u < k; ++u)
-                    for (const auto& c : bridge_cross_[u])
+                    for (const auto& c : bridge_threads_[u].value.cross)
                         if (c.j >= lo && c.j < hi) apply_share(c);
             }
             for (auto p : pairs_of) suspension_pairs_ += p;
@@ -1503,8 +1494,8 @@ private:
             recount_bridge_liquid();  // also frees what the vanished bridges held
         } else {
             // pairs in row order (the threads' lists in turn), then walls and meshes
-            for (const auto& fr : freed_)
-                for (const auto& [i, v] : fr) held_[i] = std::max(0.0, held_[i] - v);
+            for (const auto& t : bridge_threads_)
+                for (const auto& [i, v] : t.value.freed) held_[i] = std::max(0.0, held_[i] - v);
             for (const auto& [i, v] : freed_walls_) held_[i] = std::max(0.0, held_[i] - v);
         }
         const bridge_rules rules = bridge_rules_now();
@@ -1515,8 +1506,8 @@ private:
         };
         const auto& partner = pairs_.topo.partner;
         const auto& row = pairs_.topo.row;
-        for (const auto& forming : pair_forming_)
-            for (const std::uint32_t k : forming) {
+        for (const auto& t : bridge_threads_)
+            for (const std::uint32_t k : t.value.forming) {
                 // the row of entry k: the last row starting at or before it
                 const std::size_t i = std::size_t(std::upper_bound(row.begin(), row.end(), k) - row.begin()) - 1;
                 const std::size_t j = partner[k];
@@ -1898,7 +1889,6 @@ private:
                     0.5 * (a.yield_stress + b.yield_stress), 0.5 * (a.plastic_viscosity + b.plastic_viscosity),
                     suspension_m_));
     }
-    std::vector<std::vector<partner_share>> bridge_cross_;  ///< per thread (bridge_forces())
     std::vector<contact::suspension::bingham> bingham_table_;
     std::vector<std::uint32_t> coordination_, next_coordination_;
     std::size_t suspension_pairs_ = 0;
@@ -1907,18 +1897,23 @@ private:
     std::vector<std::uint32_t> bridge_count_, next_count_;
     /// Liquid each particle has lent to its bridges (m^3; recounted from the lists at each build).
     std::vector<double> held_;
-    /// Bridges formed in this pass, their liquid still to lend: pair entries (per thread) and
-    /// wall entries (kind 0 plane, 1 cylinder, 2 mesh; wall; entry).
-    std::vector<std::vector<std::uint32_t>> pair_forming_;
+    /// A thread's part of the bridge pass over its rows: shares for partners beyond them
+    /// (applied after the barrier), the entries whose bridge formed (their liquid still to lend)
+    /// and the liquid of those that ruptured (particle, volume).
+    struct bridge_scratch {
+        std::vector<partner_share> cross;
+        std::vector<std::uint32_t> forming;
+        std::vector<std::pair<std::uint32_t, double>> freed;
+    };
+    std::vector<thread_slot<bridge_scratch>> bridge_threads_;
+    /// Wall bridges formed in this pass (kind 0 plane, 1 cylinder, 2 mesh; wall; entry).
     struct wall_forming {
         std::uint8_t kind;
         std::uint32_t wall, entry;
         std::uint32_t particle;
     };
     std::vector<wall_forming> wall_forming_;
-    /// Liquid freed by bridges that ruptured in this pass (particle, volume): pairs per thread,
-    /// then the wall and mesh bridges.
-    std::vector<std::vector<std::pair<std::uint32_t, double>>> freed_;
+    /// Liquid freed by the wall and mesh bridges that ruptured in this pass (particle, volume).
     std::vector<std::pair<std::uint32_t, double>> freed_walls_;
     bool recount_held_ = false;  ///< a mesh bridge vanished unvisited: recount held_
 
@@ -2260,17 +2255,11 @@ private:
             WETDEM_OMP(single)
             used = int(k);
             const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
-            {
-                // the thread's own vector object (its buffer reused): pushing through cross_[id]
-                // would write its size next to the other threads' (false sharing)
-                std::vector<cross_share> cross = std::move(cross_[id]);
-                cross.clear();
-                pair_rows(lo, hi, hi, *batches_[id], &cross);
-                cross_[id] = std::move(cross);
-            }
+            cross_[id].value.clear();
+            pair_rows(lo, hi, hi, *batches_[id], &cross_[id].value);
             WETDEM_OMP(barrier)
             for (std::size_t u = 0; u < k; ++u)
-                for (const auto& c : cross_[u])
+                for (const auto& c : cross_[u].value)
                     if (c.j >= lo && c.j < hi) {
                         f[c.j] -= c.f;
                         if constexpr (rotating) store_.template data<field::torque>()[c.j] += c.tau;
@@ -2535,7 +2524,7 @@ private:
     Eigen::Vector3d box_lo_{Eigen::Vector3d::Zero()}, box_hi_{Eigen::Vector3d::Zero()};
     std::size_t sort_interval_ = 10;
     std::vector<std::unique_ptr<batch_type>> batches_;
-    std::vector<std::vector<cross_share>> cross_;
+    std::vector<thread_slot<std::vector<cross_share>>> cross_;
     search_type search_{};
     Eigen::Vector3d gravity_{Eigen::Vector3d::Zero()};
     std::optional<double> dt_;

@@ -80,18 +80,13 @@ struct linked_cells : rebuilt_every_step {
             return;
         }
         parts_.resize(std::size_t(nt));
-        bufs_.resize(std::size_t(nt));
         WETDEM_OMP(parallel num_threads(nt))
         {
             const std::size_t k = std::size_t(num_threads()), t = std::size_t(thread_id());
             const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
-            // the thread's own vector objects (their buffers reused): pushing through
-            // parts_[t] would write its size next to the other threads' (false sharing)
-            std::vector<std::uint32_t> part = std::move(parts_[t]), buf = std::move(bufs_[t]);
-            part.clear();
-            rows(s, extra, lo, hi, out.row.data(), part, buf);
-            parts_[t] = std::move(part);
-            bufs_[t] = std::move(buf);
+            auto& mine = parts_[t].value;
+            mine.part.clear();
+            rows(s, extra, lo, hi, out.row.data(), mine.part, mine.buf);
             WETDEM_OMP(barrier)
             WETDEM_OMP(single)
             {
@@ -100,11 +95,11 @@ struct linked_cells : rebuilt_every_step {
                 for (std::size_t u = 0; u < k; ++u) {
                     const std::size_t b0 = n * u / k, b1 = n * (u + 1) / k;
                     for (std::size_t i = b0 + 1; i <= b1; ++i) out.row[i] += base;
-                    base += std::uint32_t(parts_[u].size());
+                    base += std::uint32_t(parts_[u].value.part.size());
                 }
                 out.partner.resize(base);
             }
-            std::copy(parts_[t].begin(), parts_[t].end(), out.partner.begin() + out.row[lo]);
+            std::copy(mine.part.begin(), mine.part.end(), out.partner.begin() + out.row[lo]);
         }
     }
 
@@ -161,7 +156,10 @@ private:
     double origin_[3]{0, 0, 0};
     double inv_h_ = 1.0;
     std::vector<std::uint32_t> fill_, buf_;
-    std::vector<std::vector<std::uint32_t>> parts_, bufs_;
+    struct thread_rows {
+        std::vector<std::uint32_t> part, buf;  ///< a block's partners, one row's scratch
+    };
+    std::vector<thread_slot<thread_rows>> parts_;
 };
 
 }  // namespace wetdem::neighbour
