@@ -1516,19 +1516,19 @@ private:
                 bv.partner = take(j);
                 if (!(bv.total() > 0)) pairs_.bridged[k] = 0;  // no liquid to form it
             }
+        auto lend_to = [](auto& list, std::size_t q, double v) {
+            list.bridge_volume[q] = v;
+            if (!(v > 0)) list.bridged[q] = 0;  // no liquid to form it
+        };
+        bool mesh_formed = false;
         for (const auto& e : wall_forming_) {
             const double v = take(e.particle);
-            if (e.kind == 0) {
-                planes_[e.wall].list.bridge_volume[e.entry] = v;
-                if (!(v > 0)) planes_[e.wall].list.bridged[e.entry] = 0;
-            } else if (e.kind == 1) {
-                cylinders_[e.wall].list.bridge_volume[e.entry] = v;
-                if (!(v > 0)) cylinders_[e.wall].list.bridged[e.entry] = 0;
-            } else {
-                meshes_[e.wall].bridge_volume[e.entry] = v;  // 0: dropped below
-            }
+            if (e.kind == 0) lend_to(planes_[e.wall].list, e.entry, v);
+            else if (e.kind == 1) lend_to(cylinders_[e.wall].list, e.entry, v);
+            else meshes_[e.wall].bridge_volume[e.entry] = v;  // 0: dropped below
+            mesh_formed = mesh_formed || e.kind == 2;
         }
-        if (!wall_forming_.empty() && wall_forming_.back().kind == 2)
+        if (mesh_formed)
             for (auto& w : meshes_) {
                 std::size_t kept = 0;
                 for (std::size_t q = 0; q < w.bridged.size(); ++q)
@@ -1773,12 +1773,12 @@ private:
             w.bridged.resize(w.bridged_next.size());
             w.bridge_volume.resize(w.bridged_next.size());
             for (std::size_t q = 0; q < w.bridged_next.size(); ++q) {
-                w.bridged[q] = w.bridged_next[q].id;
-                w.bridge_volume[q] = std::max(0.0, w.bridged_next[q].volume);
+                const auto& nb = w.bridged_next[q];
+                w.bridged[q] = nb.id;
+                w.bridge_volume[q] = std::max(0.0, nb.volume);
+                // a forming one takes its liquid in the serial settling (its entry is final now)
+                if (nb.volume < 0) wall_forming_.push_back({2, std::uint32_t(wi), std::uint32_t(q), nb.particle});
             }
-            // the forming ones, by particle index for the serial settling (entries are final now)
-            for (std::size_t q = 0; q < w.bridged_next.size(); ++q)
-                if (w.bridged_next[q].volume < 0) wall_forming_.push_back({2, std::uint32_t(wi), std::uint32_t(q), w.bridged_next[q].particle});
             w.force += fw;
             w.torque += tw;
             w.power = -(w.force.dot(vel.v) + w.torque.dot(vel.w));
