@@ -60,6 +60,8 @@ if(WETDEM_BUILD_EXAMPLES)
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_impact.py $<TARGET_FILE:impact>)
   add_test(NAME "cli: bridge JSON against Mikami and Willett"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bridge.py $<TARGET_FILE:bridge>)
+  add_test(NAME "cli: rheometer box shears homogeneously at the imposed rates (Lees-Edwards)"
+    COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_rheometer_box.py $<TARGET_FILE:rheometer>)
   add_test(NAME "cli: imbibition against the analytic Washburn solution"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_imbibition.py $<TARGET_FILE:imbibition>)
   add_test(NAME "cli: transfer_pair Figure 4 scenarios"
@@ -92,6 +94,7 @@ wetdem_test(test_mesh test_main.cpp test_mesh.cpp)
 target_compile_definitions(test_mesh PRIVATE WETDEM_MESH_DIR="${PROJECT_SOURCE_DIR}/examples/meshes")
 wetdem_test(test_bridge test_main.cpp test_bridge.cpp)
 wetdem_test(test_bingham test_main.cpp test_bingham.cpp)
+wetdem_test(test_periodic test_main.cpp test_periodic.cpp)
 wetdem_test(test_checkpoint test_main.cpp test_checkpoint.cpp)
 target_compile_definitions(test_checkpoint PRIVATE WETDEM_MESH_DIR="${PROJECT_SOURCE_DIR}/examples/meshes")
 wetdem_test(test_drum_regime test_main.cpp test_drum_regime.cpp)

@@ -158,7 +158,7 @@ TEST_CASE("energy: an elastic frictionless box conserves total energy to 1e-4 ov
     MESSAGE("max relative energy drift over 1e5 steps: " << worst);
 }
 
-TEST_CASE("walls: a resting sphere loads a plane with its weight; torque balance of a turning drum") {
+TEST_CASE("walls: a resting sphere loads a plane with its weight, and the torque balance of a turning drum") {
     SUBCASE("weight on a plane") {
         scene<contact::hertz_mindlin<>> s;
         const auto m = s.add_material(glass);
@@ -234,7 +234,7 @@ TEST_CASE("walls: a resting sphere loads a plane with its weight; torque balance
     }
 }
 
-TEST_CASE("walls: a sphere on top of a shaft (outer cylinder); a moving plane throws a sphere at 2 v") {
+TEST_CASE("walls: a sphere on top of a shaft (outer cylinder), and a moving plane throws a sphere at 2 v") {
     SUBCASE("outer cylinder carries the weight and the torque of an off-centre load") {
         scene<contact::hertz_mindlin<>> s;
         const auto m = s.add_material(glass);

@@ -189,7 +189,7 @@ TEST_CASE("transfer: a grain that grows into a neighbour touches it without movi
     CHECK(w.s.particles().column<field::velocity>()[ir][0] > 1e-3);  // the contact was found and pushed it
 }
 
-TEST_CASE("transfer: a film grows at film_growth_speed; a grain wetted in contact does not launch its neighbour") {
+TEST_CASE("transfer: a film grows at film_growth_speed, and a grain wetted in contact does not launch its neighbour") {
     // Two 1 mm gravel grains touching at rest in zero gravity; a water particle touching the left
     // one gives it 5e-10 m^3 at first contact (film 0.038 mm). If the sphere jumped to its new
     // radius, the pair would overlap by 0.038 mm at once and the stored Hertz energy would push
@@ -732,7 +732,7 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
     CHECK(s.critical_time_step().value() > 0);
 }
 
-TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its film; a liquid-slip wall none") {
+TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its film, a liquid-slip wall none") {
     auto run = [](bool slip, bool moving_wall, bool mesh = false) {
         paste_setup b;
         auto& s = b.s;

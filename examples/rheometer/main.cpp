@@ -1,5 +1,10 @@
-// rheometer: a virtual Couette rheometer for the suspension contacts (paper section 4.2, eq. 4).
-// Suspension particles (a solid core in a liquid film of cement paste) fill the gap between two
+// rheometer: a virtual rheometer for the suspension contacts (paper section 4.2, eq. 4).
+//
+// The default cell (--cell lees-edwards, shear_box.hpp) is a periodic box of suspension particles
+// in Lees-Edwards shear: homogeneous simple shear at each imposed rate, the shear stress from the
+// box's virial, a straight-line Bingham fit. The compensation below applies to both cells.
+//
+// --cell couette: suspension particles (a solid core in a liquid film of cement paste) fill the gap between two
 // coaxial cylinders; the outer one turns (--turn inner: the inner one), the other stands, and
 // smooth end plates close the gap (the liquid slips over them). In steady flow the torque T on
 // a cylinder crosses every cylinder of radius rho, so the shear stress there is
@@ -40,29 +45,38 @@
 namespace {
 const char* help = R"(usage: rheometer [options]          (SI units)
 
+  --cell lees-edwards|couette  the cell: a periodic box sheared by Lees-Edwards images (default),
+                          or the Couette gap between two coaxial cylinders
+  --box B                 edge of the periodic box in mean outer diameters (default 10)
+
   --yield-stress T0       wanted yield stress of the suspension (Pa, default 20)
   --plastic-viscosity MU  wanted plastic viscosity (Pa s, default 1)
-  --rates LIST            nominal shear rates: the turning wall's speed over the gap, comma-separated (1/s, default 5,10,20)
+  --rates LIST            shear rates, comma-separated (1/s, default 5,10,20): imposed on the box, or
+                          the turning wall's speed over the gap (nominal) in the Couette cell
   --strain S              shear strain per rate; the second half is measured (default 3)
   --core-radius R         mean core radius (m, default 3e-3; uniform +-10 %)
-  --gap G                 gap in mean particle diameters (default 6)
-  --inner-radius RI       inner cylinder radius in mean diameters (default 12)
-  --height H              distance of the end plates in mean diameters (default 2)
+  --gap G                 Couette: gap in mean particle diameters (default 6)
+  --inner-radius RI       Couette: inner cylinder radius in mean diameters (default 12)
+  --height H              Couette: distance of the end plates in mean diameters (default 2)
   --packing PHI           outer-sphere packing fraction at the start (default 0.55)
   --density RHO           particle density (kg/m^3, default 2000)
   --youngs E              Young's modulus of the particles (Pa, default 2e4)
   --regularisation M      Papanastasiou m (s; default 5 / the slowest contact shear rate, taken
-                          as 0.5 d/h times the interior's shear rate, 0.35 of the slowest rate)
-  --turn outer|inner      which cylinder turns (default outer: the centrifugal force then presses
-                          the grains onto the driving wall instead of pulling them off it)
+                          as 0.5 d/h times the slowest shear rate: imposed in the box, in the
+                          Couette cell the interior's, 0.35 of the slowest nominal rate)
+  --turn outer|inner      Couette: which cylinder turns (default outer: the centrifugal force then
+                          presses the grains onto the driving wall instead of pulling them off it)
   --no-compensation       contacts get the wanted tau0 and mu_p as they are
   --verbose               the pressing, relaxation and angular velocity profiles on stderr
   --threads T             threads (default 1)
   --seed S                packing seed (default 1)
 
-Output: one JSON object: rates (nominal), shear_rate and shear_stress (measured, one point per
-rate whose gap interior flows: the shear rate across the interior and the stress at its mean
-radius, 1/s and Pa), rate_of_point (the nominal rate of each point), unyielded_rates (rates
+Output: one JSON object: cell, rates, shear_rate and shear_stress (measured, one point per rate:
+in the box the slope of the velocity profile and the xy stress, contacts and momentum flux,
+averaged over the second half of the strain, with shear_stress_error the standard error from ten
+blocks, and yield_stress and plastic_viscosity a straight-line fit over the imposed rates; in
+the Couette cell one point per rate whose gap interior flows: the shear rate across the interior
+and the stress at its mean radius, 1/s and Pa), rate_of_point (the nominal rate of each point), unyielded_rates (rates
 left out: part of the interior did not flow), creeping_rates (rates left out: the regularised
 yield term has not reached tau0 at the contacts, m gammadot_c < 4), yield_stress and plastic_viscosity (fitted to the
 interior's turning with the Reiner-Riwlin relation of a Bingham fluid), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
@@ -221,10 +235,13 @@ structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_
 
 }  // namespace
 
+#include "shear_box.hpp"
+
 int main(int argc, char** argv) try {
     const examples::cli args(argc, argv, help,
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
-                              "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn"},
+                              "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
+                              "box"},
                              {"no-compensation", "verbose"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -243,6 +260,14 @@ int main(int argc, char** argv) try {
     set_threads(int(args.integer("threads", 1)));
     parallel_min_particles = 0;
     const bool compensate = !args.has("no-compensation");
+    const std::string cell = args.text("cell", "lees-edwards");
+    if (cell != "lees-edwards" && cell != "couette") args.fail("--cell expects lees-edwards or couette, got '" + cell + "'");
+    if (cell == "lees-edwards") {
+        shear_box::options o{tau0, mu_p, strain, rc, density, youngs, packing, args.number("regularisation", 0.0), rates,
+                             check::positive("box", args.number("box", 10.0)), compensate, verbose,
+                             std::uint64_t(args.integer("seed", 1))};
+        return shear_box::run(o, t_start);
+    }
 
     // geometry in mean outer diameters; the film of a grain at its capacity: outer = core 1.85^(1/3)
     const double outer_ratio = std::cbrt(1.0 + liquid::cement_example().of_particle(1.0, 1e-5) / (4.0 / 3.0 * std::numbers::pi));

@@ -19,12 +19,15 @@ namespace wetdem {
 struct pair_topology {
     std::vector<std::uint32_t> row;      ///< size n + 1
     std::vector<std::uint32_t> partner;  ///< size m, partner > owner, ascending per row
+    /// Periodic scenes: the partner's image per entry (periodic_box::code); empty otherwise.
+    std::vector<std::uint8_t> image;
 
     std::size_t rows() const noexcept { return row.empty() ? 0 : row.size() - 1; }
     std::size_t size() const noexcept { return partner.size(); }
     void clear(std::size_t n) {
         row.assign(n + 1, 0);
         partner.clear();
+        image.clear();
     }
 };
 
@@ -113,6 +116,8 @@ public:
         pair_topology t;
         t.row = count;
         t.partner.resize(count[new_n]);
+        const bool imaged = !topo.image.empty();
+        if (imaged) t.image.resize(count[new_n]);
         std::vector<State> s(Stored ? count[new_n] : 0);
         std::vector<std::uint8_t> c(count[new_n], 1), br(Bridged ? count[new_n] : 0);
         std::vector<bridge_liquid> bv(Bridged ? count[new_n] : 0);
@@ -123,6 +128,7 @@ public:
                 const auto a = where[i], b = where[topo.partner[k]];
                 const auto slot = fill[std::min(a, b)]++;
                 t.partner[slot] = std::max(a, b);
+                if (imaged) t.image[slot] = b < a ? std::uint8_t(26 - topo.image[k]) : topo.image[k];  // seen from the partner
                 if constexpr (Stored) s[slot] = state[k];
                 c[slot] = closed[k];
                 if constexpr (Bridged) {
@@ -137,6 +143,7 @@ public:
             for (auto x = b + 1; x < e; ++x)
                 for (auto y = x; y > b && t.partner[y - 1] > t.partner[y]; --y) {
                     std::swap(t.partner[y - 1], t.partner[y]);
+                    if (imaged) std::swap(t.image[y - 1], t.image[y]);
                     if constexpr (Stored) std::swap(s[y - 1], s[y]);
                     std::swap(c[y - 1], c[y]);
                     if constexpr (Bridged) {

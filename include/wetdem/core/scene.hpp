@@ -22,6 +22,7 @@
 #include "../contact/model.hpp"
 #include "../contact/wet.hpp"
 #include "../geometry/mesh.hpp"
+#include "../geometry/periodic.hpp"
 #include "../geometry/planetary.hpp"
 #include "../geometry/transform.hpp"
 #include "../geometry/walls.hpp"
@@ -67,7 +68,8 @@ class scene {
                       detail::count_category<integrator_tag, Policies...> <= 1 &&
                       detail::count_category<neighbour_search_tag, Policies...> <= 1 &&
                       detail::count_category<transfer_tag, Policies...> <= 1 &&
-                      detail::count_category<wet_contact_tag, Policies...> <= 1,
+                      detail::count_category<wet_contact_tag, Policies...> <= 1 &&
+                      detail::count_category<boundary_tag, Policies...> <= 1,
                   "wetdem::scene: at most one policy of each category");
 
 public:
@@ -77,6 +79,7 @@ public:
     using search_type = typename detail::find_policy<neighbour_search_tag, neighbour::verlet_list<>, Policies...>::type;
     using transfer_type = typename detail::find_policy<transfer_tag, transfer::none, Policies...>::type;
     using wet_contact_type = typename detail::find_policy<wet_contact_tag, wet_contact::none, Policies...>::type;
+    using boundary_type = typename detail::find_policy<boundary_tag, boundary::open, Policies...>::type;
 
     static_assert(contact_law<law>, "wetdem::scene: the contact policy does not model wetdem::contact_law");
     static_assert(wetdem::integrator<integrator>, "wetdem::scene: the integrator policy does not model wetdem::integrator");
@@ -98,6 +101,11 @@ public:
     static constexpr bool suspensions = wet_contact_type::suspension;
     /// Viscous (lubrication) forces on bridged pairs: a wet contact policy.
     static constexpr bool lubricated = wet_contact_type::lubrication;
+    /// A periodic box with Lees-Edwards shear (boundary::lees_edwards): pair entries carry their
+    /// partner's image. Open scenes compile none of it.
+    static constexpr bool periodic = boundary_type::periodic;
+    static_assert(!periodic || !search_type::every_step,
+                  "wetdem::scene: a periodic box needs a Verlet list (its images are found at the builds)");
     static_assert(!wet_contact_type::active || wet,
                   "wetdem::scene: moisture-dependent contacts need a transfer policy (the moisture state)");
 
@@ -381,6 +389,76 @@ public:
         gravity_ = g.si();
     }
 
+    /// The periodic box [lo, hi) with Lees-Edwards shear at `shear_rate` (flow along x, gradient
+    /// along y: the images above slide at +shear_rate L_y in x). Particles outside are brought in
+    /// at the next list build. Each edge must hold three interaction cutoffs (checked at the builds).
+    void set_lees_edwards(const units::length_vector& lo, const units::length_vector& hi, units::shear_rate rate,
+                          units::length offset = units::length::from_value(0.0))
+        requires periodic
+    {
+        for (int d = 0; d < 3; ++d) {
+            const char* what = d == 0 ? "periodic box lo.x" : d == 1 ? "periodic box lo.y" : "periodic box lo.z";
+            check::finite(what, lo.si()[d]);
+            const double L = hi.si()[d] - lo.si()[d];
+            if (!(L > 0))
+                throw invalid_parameter(d == 0 ? "periodic box length x" : d == 1 ? "periodic box length y" : "periodic box length z",
+                                        L, "(0, inf) m: hi must exceed lo");
+        }
+        const double g = check::finite("shear_rate", rate.si());
+        box_.lo = lo.si();
+        box_.size = hi.si() - lo.si();
+        box_.shear_rate = g;
+        box_.offset = check::finite("periodic box offset", units::si_value(offset));
+        box_set_ = true;
+        update_images();
+        force_rebuild_ = true;
+    }
+    /// Changes the shear rate of the box (the offset reached so far is kept).
+    void set_shear_rate(units::shear_rate rate) requires periodic {
+        box_.shear_rate = check::finite("shear_rate", rate.si());
+        update_images();
+    }
+    /// Scales the box and every position in it affinely about the box's lower corner by `factor`
+    /// (a compression below 1), with the velocities left as they are; the lists are rebuilt at
+    /// the next step.
+    void scale_box(double factor) requires periodic {
+        check::positive("scale_box factor", factor);
+        check::finite("scale_box factor", factor);
+        auto& x = col<field::position>();
+        for (std::size_t i = 0; i < store_.size(); ++i) {
+            const Eigen::Vector3d p = box_.lo + factor * (x[i].template cast<double>().eigen() - box_.lo);
+            x[i] = vec3<real>(real(p[0]), real(p[1]), real(p[2]));
+        }
+        box_.size *= factor;
+        box_.offset *= factor;
+        update_images();
+        force_rebuild_ = true;
+    }
+    const periodic_box& box() const noexcept requires periodic { return box_; }
+    /// Volume of the periodic box (m^3).
+    double box_volume() const noexcept requires periodic { return box_.size.prod(); }
+    /// Contact part of the Cauchy stress of the box at the last force evaluation (tension
+    /// positive): sigma_ab = -(1/V) sum over pairs of d_a f_b, d = x_i - x_j (the partner's image),
+    /// f the force on i: normal and tangential contact forces, bridges and the suspension law (Pa).
+    /// sigma(1, 0) is the shear stress sigma_yx of the Lees-Edwards flow.
+    Eigen::Matrix3d contact_stress() const requires periodic { return -virial_ / box_volume(); }
+    /// The part of contact_stress() the liquid carries: bridges, their lubrication and the
+    /// suspension law (the bridge pass); the rest is the contact law's (Pa).
+    Eigen::Matrix3d wet_contact_stress() const requires periodic { return -virial_wet_ / box_volume(); }
+    /// Kinetic part: -(1/V) sum m v'_a v'_b with v' the velocity less the streaming one (Pa).
+    Eigen::Matrix3d kinetic_stress() const requires periodic {
+        Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
+        const auto& x = col<field::position>();
+        const auto& v = col<field::velocity>();
+        const auto& m = col<field::mass>();
+        for (std::size_t i = 0; i < store_.size(); ++i) {
+            Eigen::Vector3d p = v[i].template cast<double>().eigen();
+            p[0] -= box_.streaming_velocity(double(x[i][1]));
+            k -= double(m[i]) * p * p.transpose();
+        }
+        return k / box_volume();
+    }
+
     /// Sets the time step; above the stability limit it is an error unless explicitly allowed.
     void set_time_step(units::time dt, time_step_check c = time_step_check::enforce) {
         dt_ = check::positive("time_step", units::si_value(dt));
@@ -456,6 +534,12 @@ public:
         }
         time_ += *dt_;
         ++steps_;
+        if constexpr (periodic) {
+            const double slide = box_.sliding_speed() * *dt_;
+            box_.offset += slide;
+            offset_moved_ += std::abs(slide);
+            update_images();
+        }
         auto lap = [&](double& phase) {
             const auto now = clock::now();
             phase += std::chrono::duration<double>(now - tick).count();
@@ -466,6 +550,7 @@ public:
         // a pair can have closed since the last build only if its gap then was below twice the
         // largest displacement since (float rounding of the gaps covered by the margin)
         reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + 1e-4 * search_.skin());
+        if constexpr (periodic) reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + offset_moved_ + 1e-4 * search_.skin());
         if (needs_rebuild(moved2)) {
             check_finite_state();
             rebuild_neighbours();
@@ -727,6 +812,12 @@ private:
         };
         ar(s.pairs_.topo.row, s.pairs_.topo.partner, s.pairs_.closed, s.pairs_.bridged, s.pairs_.bridge_volume, s.pairs_.gap);
         history(s.pairs_.state, s.pairs_.closed);
+        if constexpr (periodic) {
+            // the box (set-up, but scale_box changes it), its offset and the images of the list
+            ar(s.box_.lo, s.box_.size, s.box_.shear_rate, s.box_.offset, s.box_set_, s.force_rebuild_, s.offset_moved_,
+               s.pairs_.topo.image, s.virial_, s.virial_wet_);
+            if constexpr (Archive::loading) s.update_images();
+        }
         // walls: pose (reference and current: set_wall_motion rebases), motion, candidates, the
         // pose at the last build, the last force and torque
         auto motion = [&](auto& m) { ar(m.v, m.w, m.c0, m.t0); };
@@ -813,7 +904,7 @@ public:
         for (std::size_t i = 0; i < store_.size(); ++i)
             for (auto k = pairs_.topo.row[i]; k < pairs_.topo.row[i + 1]; ++k) {
                 const auto j = pairs_.topo.partner[k];
-                const double d = (x[i] - x[j]).template cast<double>().norm();
+                const double d = pair_separation(i, j, k).template cast<double>().norm();
                 const double ov = double(r[i] + r[j]) - d;
                 if (ov > 0) e += law::elastic_energy(ov, double(r[i] * r[j] / (r[i] + r[j])), coeff(mat[i], mat[j]));
             }
@@ -834,13 +925,12 @@ public:
     /// Touching particle-particle pairs.
     std::size_t contact_count() const {
         std::size_t c = 0;
-        const auto& x = col<field::position>();
         const auto& r = col<field::radius>();
         for (std::size_t i = 0; i < store_.size(); ++i)
             for (auto k = pairs_.topo.row[i]; k < pairs_.topo.row[i + 1]; ++k) {
                 const auto j = pairs_.topo.partner[k];
                 const real s = r[i] + r[j];
-                if ((x[i] - x[j]).squaredNorm() < s * s) ++c;
+                if (pair_separation(i, j, k).squaredNorm() < s * s) ++c;
             }
         return c;
     }
@@ -1107,13 +1197,12 @@ private:
         check(cylinders_);
     }
     void check_initial_overlaps() const {
-        const auto& x = col<field::position>();
         const auto& r = col<field::radius>();
         const auto& ids = col<field::id>();
         for (std::size_t i = 0; i < store_.size(); ++i)
             for (auto k = pairs_.topo.row[i]; k < pairs_.topo.row[i + 1]; ++k) {
                 const auto j = pairs_.topo.partner[k];
-                const double ov = double(r[i] + r[j]) - (x[i] - x[j]).template cast<double>().norm();
+                const double ov = double(r[i] + r[j]) - pair_separation(i, j, k).template cast<double>().norm();
                 const double rel = ov / double(std::min(r[i], r[j]));
                 if (rel > max_initial_overlap_) {
                     std::ostringstream s;
@@ -1123,6 +1212,33 @@ private:
                     throw state_error(s.str());
                 }
             }
+    }
+
+    /// x_i - x_j of list entry k (the partner's image in a periodic box).
+    vec3<real> pair_separation(std::size_t i, std::size_t j, std::size_t k) const {
+        const auto& x = col<field::position>();
+        vec3<real> d = x[i] - x[j];
+        if constexpr (periodic) d -= image_shift_[pairs_.topo.image[k]];
+        else (void)k;
+        return d;
+    }
+
+    /// The shifts of the 27 images at the present offset (each step: the offset slides).
+    void update_images() requires periodic {
+        for (int c = 0; c < 27; ++c) {
+            const Eigen::Vector3d a = box_.shift(c), b = box_.velocity_shift(c);
+            image_shift_[std::size_t(c)] = vec3<real>(real(a[0]), real(a[1]), real(a[2]));
+            image_velocity_[std::size_t(c)] = vec3<real>(real(b[0]), real(b[1]), real(b[2]));
+        }
+    }
+
+    /// Brings every particle back into the periodic box (and the offset into [0, L_x)).
+    void wrap_into_box() requires periodic {
+        box_.offset -= std::floor(box_.offset / box_.size[0]) * box_.size[0];
+        auto* x = store_.template data<field::position>();
+        auto* v = store_.template data<field::velocity>();
+        for (std::size_t i = 0; i < store_.size(); ++i) box_.wrap(x[i], v[i]);
+        update_images();
     }
 
     void move_walls(double t) {
@@ -1137,8 +1253,13 @@ private:
             (void)moved2;
             return true;
         } else {
-            // radii that grew (liquid uptake) close gaps as displacements do
-            const double half = 0.5 * search_.skin() - growth_;
+            // radii that grew (liquid uptake) close gaps as displacements do; in a periodic box
+            // the images across the y faces slid by offset_moved_ on top
+            double half = 0.5 * search_.skin() - growth_;
+            if constexpr (periodic) {
+                if (force_rebuild_) return ++rebuild_causes_.particles, true;
+                half -= 0.5 * offset_moved_;
+            }
             if (!(half > 0) || !(double(moved2) <= half * half)) return ++rebuild_causes_.particles, true;
             for (const auto& w : planes_)
                 if (w.shape.shift_bound(w.built, box_lo_, box_hi_) > half) return ++rebuild_causes_.walls, true;
@@ -1149,9 +1270,20 @@ private:
     }
 
     void rebuild_neighbours() {
+        if constexpr (periodic) {
+            if (!box_set_) throw state_error("a periodic scene needs its box: call set_lees_edwards() first");
+            wrap_into_box();
+        }
         if (sort_interval_ > 0 && rebuilds_ % sort_interval_ == 0) sort_spatially();
         list_range_ = interaction_range();
-        search_.build(store_, list_range_, fresh_);
+        if constexpr (periodic) {
+            periodic_search_.build(store_.template data<field::position>(), store_.template data<field::radius>(),
+                                   store_.size(), list_range_ + search_.skin(), box_, fresh_);
+            offset_moved_ = 0;
+            force_rebuild_ = false;
+        } else {
+            search_.build(store_, list_range_, fresh_);
+        }
         order_rows_by_gap(fresh_);
         pairs_.adopt(fresh_);
         // a contact that opened in this very step is open now: the pair loop stops before it
@@ -1191,16 +1323,20 @@ private:
         const auto& r = col<field::radius>();
         gap_scratch_.resize(t.size());
         float* gap = gap_scratch_.data();
+        [[maybe_unused]] std::uint8_t* img = t.image.data();
         parallel_for(t.rows(), [&](std::size_t i) {  // rows are independent
             const auto b = t.row[i], e = t.row[i + 1];
             for (auto k = b; k < e; ++k) {
                 const auto j = t.partner[k];
-                gap[k] = float(double((x[i] - x[j]).norm()) - double(r[i] + r[j]));
+                vec3<real> d = x[i] - x[j];
+                if constexpr (periodic) d -= image_shift_[img[k]];
+                gap[k] = float(double(d.norm()) - double(r[i] + r[j]));
             }
             for (auto u = b + 1; u < e; ++u)
                 for (auto w = u; w > b && gap[w - 1] > gap[w]; --w) {
                     std::swap(gap[w - 1], gap[w]);
                     std::swap(t.partner[w - 1], t.partner[w]);
+                    if constexpr (periodic) std::swap(img[w - 1], img[w]);
                 }
         });
         pairs_.gap.swap(gap_scratch_);
@@ -1482,6 +1618,7 @@ private:
         mesh_bridges(L, r, x, f, rules);
         bridge_count_.swap(next_count_);
         if constexpr (suspensions) coordination_.swap(next_coordination_);
+        if constexpr (periodic) collect_virial(true);
         settle_bridge_liquid();
     }
 
@@ -1619,6 +1756,8 @@ private:
         std::size_t suspension_pairs = 0;
         const auto& row = pairs_.topo.row;
         const auto& partner = pairs_.topo.partner;
+        [[maybe_unused]] Eigen::Matrix3d* virial = nullptr;
+        if constexpr (periodic) virial = &virial_threads_[std::size_t(thread_id())].value;
         for (std::size_t i = i0; i < i1; ++i)
             for (auto k = row[i]; k < row[i + 1]; ++k) {
                 const std::size_t j = partner[k];
@@ -1636,7 +1775,7 @@ private:
                         st[j] == std::uint8_t(liquid::state::suspension)) {
                         rupture();
                         partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 0, 0};
-                        if (suspension_pair(i, j, c)) {
+                        if (suspension_pair(i, j, k, c)) {
                             ++suspension_pairs;
                             to_partner(c);
                         }
@@ -1646,7 +1785,8 @@ private:
                     rupture();
                     continue;
                 }
-                const vec3<real> d = x[j] - x[i];
+                vec3<real> d = x[j] - x[i];
+                if constexpr (periodic) d += image_shift_[pairs_.topo.image[k]];
                 const double dist = double(d.norm()), gap = dist - double(r[i] + r[j]);
                 const bool fresh = gap <= 0 && !b;
                 if (fresh) b = 1;
@@ -1673,6 +1813,7 @@ private:
                     const auto* v = store_.template data<field::velocity>();
                     const vec3<double> nrm = (d / real(dist)).template cast<double>();
                     vec3<double> vrel = (v[i] - v[j]).template cast<double>();
+                    if constexpr (periodic) vrel -= image_velocity_[pairs_.topo.image[k]].template cast<double>();
                     if constexpr (rotating) {
                         const auto* w = store_.template data<field::angular_velocity>();
                         vrel += cross(w[i].template cast<double>(), double(r[i]) * nrm) +
@@ -1692,6 +1833,7 @@ private:
                     }
                 }
                 f[i] += fij;
+                if constexpr (periodic) add_virial(*virial, -d.template cast<double>(), fij.template cast<double>());
                 ++next_count_[i];
                 c.f = -fij;
                 to_partner(c);
@@ -1789,14 +1931,15 @@ private:
     /// r = 2 r_i r_j / (r_i + r_j), h the liquid layer between the cores (films minus overlap,
     /// at least h_min), k the mean coordination of the two (outer-sphere contacts, last step) and
     /// phi the pair's solid fraction (core volumes over outer volumes). Tangential only.
-    bool suspension_pair(std::size_t i, std::size_t j, partner_share& to_j) requires suspensions {
+    bool suspension_pair(std::size_t i, std::size_t j, [[maybe_unused]] std::size_t entry, partner_share& to_j) requires suspensions {
         const auto* x = store_.template data<field::position>();
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
         const auto* core = store_.template data<field::core_radius>();
         const auto* type = store_.template data<field::liquid_type>();
         auto* f = store_.template data<field::force>();
-        const vec3<double> d = (x[j] - x[i]).template cast<double>();
+        vec3<double> d = (x[j] - x[i]).template cast<double>();
+        if constexpr (periodic) d += image_shift_[pairs_.topo.image[entry]].template cast<double>();
         const double dist = d.norm(), ri = double(r[i]), rj = double(r[j]);
         const double overlap = ri + rj - dist;
         if (!(overlap > 0)) return false;
@@ -1804,6 +1947,7 @@ private:
         to_j.touch = 1;
         const vec3<double> nrm = d / dist;  // from i to j
         vec3<double> vrel = (v[i] - v[j]).template cast<double>();
+        if constexpr (periodic) vrel -= image_velocity_[pairs_.topo.image[entry]].template cast<double>();
         if constexpr (rotating) {
             const auto* w = store_.template data<field::angular_velocity>();
             vrel += cross(w[i].template cast<double>(), ri * nrm) + cross(w[j].template cast<double>(), rj * nrm);
@@ -1818,6 +1962,7 @@ private:
                                                           phi, k);
         f[i] += res.force.template cast<real>();
         to_j.f = -res.force.template cast<real>();
+        if constexpr (periodic) add_virial(virial_threads_[std::size_t(thread_id())].value, -d, res.force);
         if constexpr (rotating) {
             auto* tq = store_.template data<field::torque>();
             tq[i] += cross(ri * nrm, res.force).template cast<real>();
@@ -1942,7 +2087,9 @@ private:
             held_.resize(store_.size(), 0.0);
             held = held_.data();
         }
-        const auto res = wet_.pass(store_, pairs_, gravity_, dt, held);
+        const periodic_box* images = nullptr;
+        if constexpr (periodic) images = &box_;
+        const auto res = wet_.pass(store_, pairs_, gravity_, dt, held, images);
         // growth since the build enters each particle's own bound (tracks_growth) when the lists
         // are Verlet lists; otherwise the bounded sum of each pass's largest growth
         if constexpr (!tracks_growth) growth_ += res.growth;
@@ -2220,6 +2367,22 @@ private:
         return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) - row.begin());
     }
 
+    /// d (x) f into the virial sum: d = x_i - x_j, f the force on i.
+    static void add_virial(Eigen::Matrix3d& w, const vec3<double>& d, const vec3<double>& f) noexcept {
+        for (int a = 0; a < 3; ++a)
+            for (int c = 0; c < 3; ++c) w(a, c) += d[a] * f[c];
+    }
+    /// The threads' virial sums into virial_ (added to it: the bridge pass's after the contacts').
+    void collect_virial(bool add) requires periodic {
+        if (!add) virial_.setZero();
+        if (add) virial_wet_.setZero();
+        for (auto& w : virial_threads_) {
+            virial_ += w.value;
+            if (add) virial_wet_ += w.value;
+            w.value.setZero();
+        }
+    }
+
     /// Share of a pair for a partner owned by another thread, applied after the barrier.
     struct cross_share {
         std::uint32_t j;
@@ -2234,9 +2397,14 @@ private:
     void contact_forces(double t) {
         const std::size_t n = store_.size();
         const std::size_t nw = walls_.size();
+        if constexpr (periodic) {
+            virial_threads_.resize(std::size_t(std::max(1, max_threads())));
+            for (auto& w : virial_threads_) w.value.setZero();
+        }
         if (!use_threads(n)) {
             if (batches_.empty()) batches_.emplace_back(std::make_unique<batch_type>());
             pair_rows(0, n, n, *batches_[0], nullptr);
+            if constexpr (periodic) collect_virial(false);
             wall_sums_.assign(nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
             wall_pass(0, n, t, *batches_[0], wall_sums_.data());
             collect_wall_sums(1);
@@ -2266,6 +2434,7 @@ private:
                     }
             wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
         }
+        if constexpr (periodic) collect_virial(false);
         collect_wall_sums(std::size_t(used));
         mesh_pass(t, *batches_[0]);
     }
@@ -2313,6 +2482,7 @@ private:
         const std::uint32_t* partner = pairs_.topo.partner.data();
         const float* gap = pairs_.gap.data();
         std::uint8_t* closed = pairs_.closed.data();
+        [[maybe_unused]] const std::uint8_t* img = pairs_.topo.image.data();
         const bool uniform = materials_.size() == 1;
         // rows are ordered by gap at build: past `reach` no pair can touch (or have touched)
         const float reach = search_type::every_step ? std::numeric_limits<float>::max() : float(reach_);
@@ -2324,7 +2494,8 @@ private:
             for (auto k = row[i]; k < k1; ++k) {
                 if (gap[k] > reach) break;
                 const std::uint32_t j = partner[k];
-                const vec3<real> d = xi - x[j];
+                vec3<real> d = xi - x[j];
+                if constexpr (periodic) d -= image_shift_[img[k]];
                 const real d2 = d.squaredNorm(), rs = ri + r[j];
                 const bool touching = d2 < rs * rs;
                 b.i[n] = std::uint32_t(i);
@@ -2364,7 +2535,8 @@ private:
             b.rj[q] = r[j];
             b.imi[q] = im[i];
             b.imj[q] = im[j];
-            const vec3<real> dv = v[i] - v[j];
+            vec3<real> dv = v[i] - v[j];
+            if constexpr (periodic) dv -= image_velocity_[pairs_.topo.image[k]];
             b.vx[q] = dv[0];
             b.vy[q] = dv[1];
             b.vz[q] = dv[2];
@@ -2390,11 +2562,14 @@ private:
         if (uniform) b.template evaluate<true>(coeff_[0], dt, velocity_lag);
         else b.template evaluate<false>(coeff_[0], dt, velocity_lag);
         auto* f = store_.template data<field::force>();
+        [[maybe_unused]] Eigen::Matrix3d* virial = nullptr;
+        if constexpr (periodic) virial = &virial_threads_[std::size_t(thread_id())].value;
         for (int q = 0; q < n; ++q) {
             const std::uint32_t i = b.i[q], j = b.j[q], k = b.k[q];
             const vec3<real> fq(b.f[0][q], b.f[1][q], b.f[2][q]);
             vec3<real> tjq;
             f[i] += fq;
+            if constexpr (periodic) add_virial(*virial, vec3<double>(double(b.dx[q]), double(b.dy[q]), double(b.dz[q])), fq.template cast<double>());
             if constexpr (rotating) {
                 auto* tq = store_.template data<field::torque>();
                 tq[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
@@ -2516,6 +2691,15 @@ private:
     phase_times phase_{};
     rebuild_count rebuild_causes_{};
     double mesh_seconds_ = 0;
+    // the periodic box (boundary::lees_edwards): its state, the images' shifts at the present
+    // offset, the offset's slide since the last build, the threads' virial sums
+    periodic_box box_{};
+    bool box_set_ = false, force_rebuild_ = false;
+    double offset_moved_ = 0;
+    std::array<vec3<real>, 27> image_shift_{}, image_velocity_{};
+    neighbour::periodic_cells periodic_search_;
+    Eigen::Matrix3d virial_ = Eigen::Matrix3d::Zero(), virial_wet_ = Eigen::Matrix3d::Zero();
+    std::vector<thread_slot<Eigen::Matrix3d>> virial_threads_;
     double reach_ = 0;  ///< twice the largest displacement since the last build
     double growth_ = 0;  ///< largest radius growth since the last build (bounded sum over passes)
     [[no_unique_address]] transfer::engine<transfer_type, real> wet_{};

@@ -34,6 +34,7 @@
 #include "../core/error.hpp"
 #include "../core/particle.hpp"
 #include "../core/vec3.hpp"
+#include "../geometry/periodic.hpp"
 #include "../liquid/absorption.hpp"
 #include "../liquid/liquid.hpp"
 #include "../liquid/moisture.hpp"
@@ -230,8 +231,10 @@ public:
 
     // ------------------------------------------------------------------ the transfer pass
     template <class Store, class Pairs>
-    /// `held`: per particle, liquid it may not give (lent to liquid bridges), or null.
-    pass_result pass(Store& s, const Pairs& pairs, const Eigen::Vector3d& gravity, double dt, const double* held = nullptr) {
+    /// `held`: per particle, liquid it may not give (lent to liquid bridges), or null. `images`:
+    /// the periodic box whose image codes the pair list holds (pairs.topo.image), or null.
+    pass_result pass(Store& s, const Pairs& pairs, const Eigen::Vector3d& gravity, double dt, const double* held = nullptr,
+                     const periodic_box* images = nullptr) {
         const std::size_t n = s.size();
         pass_result res;
         removed_.clear();
@@ -261,10 +264,15 @@ public:
             for (auto k = row[i]; k < row[i + 1]; ++k) {
                 const std::size_t j = partner[k];
                 if (!(L[i] > 0) && !(L[j] > 0)) continue;
-                const vec3<Real> dij = x[i] - x[j];
-                const double d2 = double(dij.squaredNorm()), rs = double(r[i] + r[j]);
+                Eigen::Vector3d dij = (x[i] - x[j]).template cast<double>().eigen();
+                Eigen::Vector3d wj = Eigen::Vector3d::Zero();  // velocity of j's image less j's
+                if (images) {
+                    dij -= images->shift(pairs.topo.image[k]);
+                    wj = images->velocity_shift(pairs.topo.image[k]);
+                }
+                const double d2 = dij.squaredNorm(), rs = double(r[i] + r[j]);
                 if (d2 >= rs * rs) continue;
-                propose(s, i, j, std::sqrt(d2), up, gn, dt);
+                propose(s, i, j, dij, wj, up, gn, dt);
             }
         }
         (void)grain;
@@ -534,9 +542,12 @@ private:
         return m < absorption_.size() && absorption_[m] ? &*absorption_[m] : nullptr;
     }
 
-    /// The proposal of one touching pair (i, j) at centre distance l.
+    /// The proposal of one touching pair (i, j) at separation dij = x_i - x_j (the partner's
+    /// image), the image moving at v_j + wj.
     template <class Store>
-    void propose(Store& s, std::size_t i, std::size_t j, double l, const Eigen::Vector3d& up, double gn, double dt) {
+    void propose(Store& s, std::size_t i, std::size_t j, const Eigen::Vector3d& dij, const Eigen::Vector3d& wj,
+                 const Eigen::Vector3d& up, double gn, double dt) {
+        const double l = dij.norm();
         const auto& L = s.template column<field::liquid_volume>();
         const auto& core = s.template column<field::core_radius>();
         const auto& cap = s.template column<field::capacity>();
@@ -561,15 +572,15 @@ private:
             props_.push_back(p);
             return;
         }
-        const auto& x = s.template column<field::position>();
         const auto& v = s.template column<field::velocity>();
         const auto& rad = s.template column<field::radius>();
         const double rg = double(rad[g]), rr = double(rad[r]);
         // intersection circle of the two spheres: a^2 = r_r^2 - z^2, z from the receiver's centre
         const double z = (l * l + rr * rr - rg * rg) / (2 * l);
         const double a2 = std::max(0.0, rr * rr - z * z);
-        const Eigen::Vector3d n = (x[r].template cast<double>().eigen() - x[g].template cast<double>().eigen()) / l;
+        const Eigen::Vector3d n = (r == i ? dij : Eigen::Vector3d(-dij)) / l;  // from the giver to the receiver
         Eigen::Vector3d dv = v[r].template cast<double>().eigen() - v[g].template cast<double>().eigen();
+        dv += r == j ? wj : Eigen::Vector3d(-wj);
         if constexpr (Store::template has<field::angular_velocity>) {
             const auto& w = s.template column<field::angular_velocity>();
             dv += (w[r].template cast<double>().eigen() * rr).cross(-n) - (w[g].template cast<double>().eigen() * rg).cross(n);

@@ -69,6 +69,7 @@ struct shear_modulus;
 struct yield_stress;
 struct spring_stiffness;
 struct surface_tension;
+struct shear_rate;
 }  // namespace kind
 
 using youngs_modulus = kind_quantity<kind::youngs_modulus, si::pressure>;
@@ -80,6 +81,8 @@ using intrinsic_permeability = kind_quantity<kind::permeability, si::area>;
 using viscosity = kind_quantity<kind::viscosity, si::dynamic_viscosity>;
 using flow_rate = kind_quantity<kind::flow_rate, boost::units::divide_typeof_helper<si::volume, si::time>::type>;
 using liquid_volume = kind_quantity<kind::liquid_volume, si::volume>;
+/// A shear rate (1/s): `10.0 * per_second`; not a frequency or an angular velocity.
+using shear_rate = kind_quantity<kind::shear_rate, si::frequency>;
 
 /// SI value of a plain quantity.
 template <class Unit>
@@ -104,6 +107,8 @@ inline constexpr auto square_metres = si::square_meters;
 inline constexpr auto cubic_metres = si::cubic_meters;
 inline constexpr auto pascal_seconds = si::pascals * si::seconds;
 inline constexpr auto kilograms = si::kilograms;
+/// 1/s, for shear rates: `10.0 * per_second`.
+inline constexpr auto per_second = si::hertz;
 /// Litres (metric, converts to cubic metres): `0.5 * litres_per_second` is a flow rate.
 inline const auto litres = boost::units::metric::liter_base_unit::unit_type();
 inline const auto litres_per_second = litres / si::seconds;

@@ -1,0 +1,297 @@
+// The rheometer's default cell: a periodic box with Lees-Edwards shear (boundary::lees_edwards).
+// The suspension flows in homogeneous simple shear v_x = gammadot y at the imposed rate: no wall
+// to slip on, no centrifugal force, no plug. The shear stress is the box's xy stress (the contact
+// virial plus the grains' momentum flux), averaged over the second half of each rate's strain,
+// and the Bingham fit is a straight line tau = tau0 + mu_p gammadot through the points.
+// Included by main.cpp after its helpers (isotropic_spinning_factors, creep_reach, grain).
+#pragma once
+
+namespace shear_box {
+
+using box_scene = wetdem::scene<wetdem::contact::hertz_mindlin<>, wetdem::transfer::paper_model<2>,
+                                wetdem::wet_contact::bridges_and_suspension, wetdem::boundary::lees_edwards>;
+
+struct options {
+    double tau0, mu_p, strain, rc, density, youngs, packing, m_reg;
+    std::vector<double> rates;
+    double edge;  ///< box edge in mean outer diameters
+    bool compensate, verbose;
+    std::uint64_t seed;
+};
+
+/// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
+inline void build(box_scene& s, double L, const std::vector<grain>& grains, double tau0, double mu_p, double m,
+                  double density, double youngs, double rc, double rate) {
+    const auto grain_mat = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "paste grain"});
+    s.set_default_interaction({.restitution = 0.3, .friction = 0.0});  // the liquid layer carries the shear
+    auto liquids = liquid::water_cement_model();
+    liquids.types[1].yield_stress = tau0 * u::pascals;
+    liquids.types[1].plastic_viscosity = mu_p * u::pascal_seconds;
+    s.set_liquids(liquids);
+    s.set_absorption(grain_mat, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+    s.set_transfer_interval(std::size_t(1) << 40);  // the paste is mixed already: no transfer
+    s.set_suspension({.regularisation = m * u::seconds, .min_layer = 0.05 * rc * u::metres});
+    s.set_lees_edwards(u::xyz(0, 0, 0) * u::metres, u::xyz(L, L, L) * u::metres, rate * u::per_second);
+    for (const auto& p : grains) {
+        const double cap = liquid::cement_example().of_particle(p.core, 1e-5);
+        s.add_particle({u::xyz(p.x[0], p.x[1], p.x[2]) * u::metres, p.core * u::metres, grain_mat},
+                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
+    }
+    s.set_max_initial_overlap(0.6);
+}
+
+/// The packing's contacts through the nearest images: coordination, eq. (4)'s sums, the
+/// viscous step bound (as the Couette cell's measure_structure).
+struct structure {
+    double sum_Ad = 0, sum_Ad2h = 0, mean_k = 0, mean_dh = 0, packing = 0, max_damping_rate = 0;
+    std::size_t contacts = 0;
+};
+inline structure measure(const box_scene& s, double h_min) {
+    const auto& p = s.particles();
+    const auto& x = p.column<field::position>();
+    const auto& r = p.column<field::radius>();
+    const auto& c = p.column<field::core_radius>();
+    const auto& mass = p.column<field::mass>();
+    const std::size_t n = p.size();
+    struct bond {
+        std::size_t i, j;
+        double d, h;
+    };
+    std::vector<bond> bonds;
+    std::vector<int> k(n, 0);
+    double vol = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        vol += 4.0 / 3.0 * std::numbers::pi * std::pow(double(r[i]), 3);
+        for (std::size_t j = i + 1; j < n; ++j) {
+            Eigen::Vector3d d = (x[j] - x[i]).template cast<double>().eigen();
+            s.box().nearest(d);
+            if (d.norm() < r[i] + r[j]) {
+                ++k[i];
+                ++k[j];
+                const double h = std::max((r[i] - c[i]) + (r[j] - c[j]) - (r[i] + r[j] - d.norm()), h_min);
+                bonds.push_back({i, j, d.norm(), h});
+            }
+        }
+    }
+    structure st;
+    const double V = s.box_volume();
+    std::vector<double> row(n, 0.0);
+    for (const auto& b : bonds) {
+        const double ri = r[b.i], rj = r[b.j], ci = c[b.i], cj = c[b.j];
+        const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
+        const double A = contact::suspension::rumpf_area(contact::suspension::rumpf_radius(ri, rj), phi,
+                                                         std::max(1.0, 0.5 * (k[b.i] + k[b.j])));
+        st.sum_Ad += A * b.d / V;
+        st.sum_Ad2h += A * b.d * b.d / b.h / V;
+        st.mean_dh += b.d / b.h;
+        row[b.i] += A / b.h;
+        row[b.j] += A / b.h;
+    }
+    for (std::size_t i = 0; i < n; ++i) st.max_damping_rate = std::max(st.max_damping_rate, row[i] / double(mass[i]));
+    st.contacts = bonds.size();
+    st.mean_dh /= double(std::max<std::size_t>(1, bonds.size()));
+    double ks = 0;
+    for (int v : k) ks += v;
+    st.mean_k = ks / double(std::max<std::size_t>(1, n));
+    st.packing = vol / V;
+    return st;
+}
+
+/// Adds (dg) (y - y_c) e_x to every velocity and -dg/2 e_z to every spin: the affine part of a
+/// change of the shear rate by dg, so that a new rate starts from its homogeneous flow.
+inline void add_affine_shear(box_scene& s, double dg) {
+    auto& v = s.particles().column<field::velocity>();
+    auto& w = s.particles().column<field::angular_velocity>();
+    const auto& x = s.particles().column<field::position>();
+    const double yc = s.box().lo[1] + 0.5 * s.box().size[1];
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        v[i][0] += dg * (double(x[i][1]) - yc);
+        w[i][2] -= 0.5 * dg;
+    }
+}
+
+inline int run(const options& o, std::chrono::steady_clock::time_point t_start) {
+    const double outer_ratio = std::cbrt(1.0 + liquid::cement_example().of_particle(1.0, 1e-5) / (4.0 / 3.0 * std::numbers::pi));
+    const double d_mean = 2 * o.rc * outer_ratio;
+    // grains on a simple-cubic lattice in a box expanded so that no two touch; the box is then
+    // compressed to L while the suspension relaxes with a liquid of no strength
+    const double mean_cube = o.rc * o.rc * o.rc * (1 + 0.01);  // <c^3> of c uniform in rc (1 +- 0.1)
+    const double grain_volume = 4.0 / 3.0 * std::numbers::pi * mean_cube * std::pow(outer_ratio, 3);
+    const int side = std::max(3, int(std::lround(o.edge * std::cbrt(o.packing / grain_volume) * d_mean)));
+    // the edge that gives the packing with side^3 grains (close to --box diameters)
+    const double L = std::cbrt(double(side * side * side) * grain_volume / o.packing);
+    const double a0 = 1.12 * 1.1 * d_mean, L0 = std::max(L, side * a0);
+    std::mt19937_64 rng(o.seed);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    std::vector<grain> grains;
+    for (int ix = 0; ix < side; ++ix)
+        for (int iy = 0; iy < side; ++iy)
+            for (int iz = 0; iz < side; ++iz) {
+                const double a = L0 / side;
+                const Eigen::Vector3d p((ix + 0.5 + 0.02 * (uni(rng) - 0.5)) * a, (iy + 0.5 + 0.02 * (uni(rng) - 0.5)) * a,
+                                        (iz + 0.5 + 0.02 * (uni(rng) - 0.5)) * a);
+                grains.push_back({p, o.rc * (0.9 + 0.2 * uni(rng))});
+            }
+    const double h_min = 0.05 * o.rc;
+    structure st;
+    double dt_elastic = 0;
+    {
+        box_scene relax;
+        build(relax, L0, grains, 0.0, 0.0, 1.0, o.density, o.youngs, o.rc, 0.0);
+        dt_elastic = relax.critical_time_step().value();
+        relax.set_time_step(0.3 * dt_elastic * u::seconds);
+        std::cerr << "relaxing " << grains.size() << " grains in a periodic box, dt " << relax.time_step() << " s\n";
+        const double t_press = 0.3;
+        const std::size_t chunk = 200, chunks = std::max<std::size_t>(1, std::size_t(t_press / relax.time_step()) / chunk);
+        const double f = std::pow(L / L0, 1.0 / double(chunks));
+        for (std::size_t k = 0; k < chunks; ++k) {
+            relax.scale_box(f);
+            relax.run(chunk);
+        }
+        for (int k = 0; k < 10; ++k) {
+            relax.run(std::size_t(0.005 / relax.time_step()));
+            if (o.verbose) std::cerr << "  t " << relax.time() << " s, kinetic energy " << relax.kinetic_energy().value() << " J\n";
+        }
+        const auto& x = relax.particles().column<field::position>();
+        const auto& c = relax.particles().column<field::core_radius>();
+        for (std::size_t i = 0; i < grains.size(); ++i) grains[i] = {x[i].template cast<double>().eigen(), double(c[i])};
+        st = measure(relax, h_min);
+    }
+    const auto [f_tau, f_mu] = isotropic_spinning_factors();
+    const double F_tau = f_tau * st.sum_Ad / 3, F_mu = f_mu * st.sum_Ad2h / 3;
+    const double tau0_c = o.compensate ? o.tau0 / F_tau : o.tau0, mu_c = o.compensate ? o.mu_p / F_mu : o.mu_p;
+    // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contacts, about
+    // half the imposed rate times d/h (the whole box shears at the imposed rate)
+    const double slowest = *std::min_element(o.rates.begin(), o.rates.end());
+    const double m_reg = o.m_reg > 0 ? o.m_reg : 5.0 / (0.5 * slowest * st.mean_dh);
+    // the viscous step bound of this packing (main.cpp: Gershgorin over the contacts at rest)
+    const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
+    box_scene s;
+    build(s, L, grains, tau0_c, mu_c, m_reg, o.density, o.youngs, o.rc, o.rates.front());
+    s.set_time_step(std::min(0.5 * dt_elastic, dt_viscous) * u::seconds, time_step_check::allow_unstable);
+    const double dt = s.time_step();
+    std::cerr << "shearing: contact tau0 " << tau0_c << " Pa, mu_p " << mu_c << " Pa s, m " << m_reg << " s, dt " << dt
+              << " s, d/h " << st.mean_dh << ", k " << st.mean_k << ", packing " << st.packing << "\n";
+    std::vector<double> point_rate, point_gd, point_tau, point_err, creeping;
+    std::size_t steps = 0;
+    double previous = 0;
+    for (double rate : o.rates) {
+        s.set_shear_rate(rate * u::per_second);
+        add_affine_shear(s, rate - previous);
+        previous = rate;
+        const std::size_t n = std::size_t(o.strain / rate / dt);
+        s.run(n / 2);
+        // samples of the stress and of the velocity profile's slope over the second half; the
+        // error of the mean from the scatter of ten block means
+        const std::size_t every = std::max<std::size_t>(1, n / 400);
+        std::vector<double> tau_samples;
+        double slope_sum = 0, wet_sum = 0, kin_sum = 0, spin_sum = 0;
+        for (std::size_t k = n / 2; k < n; k += every) {
+            s.run(every);
+            const Eigen::Matrix3d sigma = s.contact_stress() + s.kinetic_stress();
+            tau_samples.push_back(0.5 * (sigma(0, 1) + sigma(1, 0)));
+            const Eigen::Matrix3d wet = s.wet_contact_stress(), kin = s.kinetic_stress();
+            wet_sum += 0.5 * (wet(0, 1) + wet(1, 0));
+            kin_sum += 0.5 * (kin(0, 1) + kin(1, 0));
+            const auto& x = s.particles().column<field::position>();
+            const auto& v = s.particles().column<field::velocity>();
+            const auto& m = s.particles().column<field::mass>();
+            double my = 0, mm = 0;
+            for (std::size_t i = 0; i < s.size(); ++i) {
+                my += double(m[i]) * double(x[i][1]);
+                mm += double(m[i]);
+            }
+            my /= mm;
+            double syy = 0, syv = 0;
+            for (std::size_t i = 0; i < s.size(); ++i) {
+                const double dy = double(x[i][1]) - my;
+                syy += double(m[i]) * dy * dy;
+                syv += double(m[i]) * dy * double(v[i][0]);
+            }
+            slope_sum += syv / syy;
+            const auto& w = s.particles().column<field::angular_velocity>();
+            for (std::size_t i = 0; i < s.size(); ++i) spin_sum += double(w[i][2]) / double(s.size());
+        }
+        steps += n / 2 + (n - n / 2 + every - 1) / every * every;
+        double tau = 0;
+        for (double t : tau_samples) tau += t / double(tau_samples.size());
+        const std::size_t blocks = 10, per = tau_samples.size() / blocks;
+        double var = 0;
+        for (std::size_t b = 0; b < blocks && per > 0; ++b) {
+            double mb = 0;
+            for (std::size_t q = b * per; q < (b + 1) * per; ++q) mb += tau_samples[q] / double(per);
+            var += (mb - tau) * (mb - tau) / double(blocks - 1);
+        }
+        const double gd = slope_sum / double(tau_samples.size());
+        const structure fs = measure(s, h_min);
+        const double reach = m_reg * 0.5 * rate * fs.mean_dh;
+        std::cerr << "rate " << rate << " 1/s: stress " << tau << " +- " << std::sqrt(var / double(blocks))
+                  << " Pa, velocity profile slope " << gd << " 1/s, d/h " << fs.mean_dh << ", k " << fs.mean_k
+                  << ", m gammadot_c " << reach << ", " << n << " steps\n";
+        std::cerr << "  of it: suspension law " << wet_sum / double(tau_samples.size()) << " Pa, momentum flux "
+                  << kin_sum / double(tau_samples.size()) << " Pa, the rest the normal contacts; mean spin "
+                  << spin_sum / double(tau_samples.size()) / (-0.5 * rate) << " of the vorticity's\n";
+        std::cerr << "  flowing F_tau " << f_tau * fs.sum_Ad / 3 << ", F_mu " << f_mu * fs.sum_Ad2h / 3
+                  << ": eq. (4) in affine flow on this structure gives "
+                  << f_tau * fs.sum_Ad / 3 * tau0_c + f_mu * fs.sum_Ad2h / 3 * mu_c * rate << " Pa\n";
+        if (!(reach >= creep_reach)) {
+            creeping.push_back(rate);
+            continue;
+        }
+        point_rate.push_back(rate);
+        point_gd.push_back(gd);
+        point_tau.push_back(tau);
+        point_err.push_back(std::sqrt(var / double(blocks)));
+    }
+    // least squares tau = tau0 + mu_p gammadot over the imposed rates
+    double tau_fit = std::numeric_limits<double>::quiet_NaN(), mu_fit = tau_fit;
+    if (point_rate.size() >= 2) {
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        const double k = double(point_rate.size());
+        for (std::size_t q = 0; q < point_rate.size(); ++q) {
+            sx += point_rate[q];
+            sy += point_tau[q];
+            sxx += point_rate[q] * point_rate[q];
+            sxy += point_rate[q] * point_tau[q];
+        }
+        mu_fit = (k * sxy - sx * sy) / (k * sxx - sx * sx);
+        tau_fit = (sy - mu_fit * sx) / k;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    examples::json_object out;
+    out.add("cell", "lees-edwards")
+        .add("rates", o.rates)
+        .add("shear_rate", point_gd)
+        .add("shear_stress", point_tau)
+        .add("shear_stress_error", point_err)
+        .add("rate_of_point", point_rate)
+        .add("unyielded_rates", std::vector<double>{})
+        .add("creeping_rates", creeping)
+        .add("yield_stress", tau_fit)
+        .add("plastic_viscosity", mu_fit)
+        .add("wanted_yield_stress", o.tau0)
+        .add("wanted_plastic_viscosity", o.mu_p)
+        .add("yield_stress_error", o.tau0 > 0 ? (tau_fit - o.tau0) / o.tau0 : tau_fit)
+        .add("plastic_viscosity_error", (mu_fit - o.mu_p) / o.mu_p)
+        .add("compensated", o.compensate)
+        .add("contact_yield_stress", tau0_c)
+        .add("contact_plastic_viscosity", mu_c)
+        .add("F_tau", F_tau)
+        .add("F_mu", F_mu)
+        .add("f_tau", f_tau)
+        .add("f_mu", f_mu)
+        .add("mean_d_over_h", st.mean_dh)
+        .add("packing", st.packing)
+        .add("coordination", st.mean_k)
+        .add("regularisation", m_reg)
+        .add("box", L)
+        .add("particles", s.size())
+        .add("steps", steps)
+        .add("dt", dt)
+        .add("seconds", seconds)
+        .add("particle_steps_per_second", double(steps) * double(s.size()) / seconds);
+    std::cout << out.str() << "\n";
+    return 0;
+}
+
+}  // namespace shear_box
