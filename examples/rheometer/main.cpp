@@ -67,6 +67,9 @@ const char* help = R"(usage: rheometer [options]          (SI units)
   --turn outer|inner      Couette: which cylinder turns (default outer: the centrifugal force then
                           presses the grains onto the driving wall instead of pulling them off it)
   --no-compensation       contacts get the wanted tau0 and mu_p as they are
+  --calibrate             box only: a calibration run on another packing (seed + 1000) first; its
+                          fit over its contacts' parameters gives the factors a = tau0_1 / tau0_c
+                          and b = mu_1 / mu_c, and the measured run's contacts get tau0 / a, mu_p / b
   --verbose               the pressing, relaxation and angular velocity profiles on stderr
   --threads T             threads (default 1)
   --seed S                packing seed (default 1)
@@ -82,7 +85,9 @@ yield term has not reached tau0 at the contacts, m gammadot_c < 4), yield_stress
 interior's turning with the Reiner-Riwlin relation of a Bingham fluid), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
 plastic_viscosity_error (relative), contact_yield_stress, contact_plastic_viscosity,
 F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
-particle_steps_per_second.
+particle_steps_per_second; the box adds box (edge, m), calibrated, calibration_yield_factor and
+calibration_viscosity_factor (a, b), calibration_yield_stress, calibration_plastic_viscosity and
+calibration_shear_stress (the calibration run's fit and points; NaN and [] without one).
 )";
 using namespace wetdem;
 namespace u = wetdem::units;
@@ -242,7 +247,7 @@ int main(int argc, char** argv) try {
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
                               "box"},
-                             {"no-compensation", "verbose"});
+                             {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
     if (turning != "outer" && turning != "inner") args.fail("--turn expects outer or inner, got '" + turning + "'");
@@ -265,7 +270,7 @@ int main(int argc, char** argv) try {
     if (cell == "lees-edwards") {
         shear_box::options o{tau0, mu_p, strain, rc, density, youngs, packing, args.number("regularisation", 0.0), rates,
                              check::positive("box", args.number("box", 10.0)), compensate, verbose,
-                             std::uint64_t(args.integer("seed", 1))};
+                             std::uint64_t(args.integer("seed", 1)), args.has("calibrate")};
         return shear_box::run(o, t_start);
     }
 

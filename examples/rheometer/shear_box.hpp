@@ -6,6 +6,7 @@
 // Included by main.cpp after its helpers (isotropic_spinning_factors, creep_reach, grain).
 #pragma once
 
+namespace {  // main.cpp's helpers live in its anonymous namespace
 namespace shear_box {
 
 using box_scene = wetdem::scene<wetdem::contact::hertz_mindlin<>, wetdem::transfer::paper_model<2>,
@@ -17,6 +18,7 @@ struct options {
     double edge;  ///< box edge in mean outer diameters
     bool compensate, verbose;
     std::uint64_t seed;
+    bool calibrate = false;  ///< a calibration run on another packing first (below)
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
@@ -110,7 +112,14 @@ inline void add_affine_shear(box_scene& s, double dg) {
     }
 }
 
-inline int run(const options& o, std::chrono::steady_clock::time_point t_start) {
+/// A relaxed packing in the box: grains, edge, structure, elastic step limit.
+struct packing {
+    std::vector<grain> grains;
+    double L = 0, dt_elastic = 0;
+    structure st;
+};
+
+inline packing make_packing(const options& o, std::uint64_t seed) {
     const double outer_ratio = std::cbrt(1.0 + liquid::cement_example().of_particle(1.0, 1e-5) / (4.0 / 3.0 * std::numbers::pi));
     const double d_mean = 2 * o.rc * outer_ratio;
     // grains on a simple-cubic lattice in a box expanded so that no two touch; the box is then
@@ -121,7 +130,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
     // the edge that gives the packing with side^3 grains (close to --box diameters)
     const double L = std::cbrt(double(side * side * side) * grain_volume / o.packing);
     const double a0 = 1.12 * 1.1 * d_mean, L0 = std::max(L, side * a0);
-    std::mt19937_64 rng(o.seed);
+    std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     std::vector<grain> grains;
     for (int ix = 0; ix < side; ++ix)
@@ -157,13 +166,24 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         for (std::size_t i = 0; i < grains.size(); ++i) grains[i] = {x[i].template cast<double>().eigen(), double(c[i])};
         st = measure(relax, h_min);
     }
+    return {grains, L, dt_elastic, st};
+}
+
+/// One flow curve: a point per rate (imposed rate, profile slope, stress, its error) and the
+/// straight-line fit.
+struct flow_curve {
+    std::vector<double> rate, slope, tau, err, creeping;
+    double tau0 = std::numeric_limits<double>::quiet_NaN(), mu = std::numeric_limits<double>::quiet_NaN();
+    std::size_t steps = 0, particles = 0;
+    double dt = 0;
+};
+
+/// Shears the packing at each rate with contact parameters (tau0_c, mu_c) and regularisation m.
+inline flow_curve shear(const options& o, const packing& pk, double tau0_c, double mu_c, double m_reg) {
+    const auto& grains = pk.grains;
+    const double L = pk.L, dt_elastic = pk.dt_elastic, h_min = 0.05 * o.rc;
+    const structure& st = pk.st;
     const auto [f_tau, f_mu] = isotropic_spinning_factors();
-    const double F_tau = f_tau * st.sum_Ad / 3, F_mu = f_mu * st.sum_Ad2h / 3;
-    const double tau0_c = o.compensate ? o.tau0 / F_tau : o.tau0, mu_c = o.compensate ? o.mu_p / F_mu : o.mu_p;
-    // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contacts, about
-    // half the imposed rate times d/h (the whole box shears at the imposed rate)
-    const double slowest = *std::min_element(o.rates.begin(), o.rates.end());
-    const double m_reg = o.m_reg > 0 ? o.m_reg : 5.0 / (0.5 * slowest * st.mean_dh);
     // the viscous step bound of this packing (main.cpp: Gershgorin over the contacts at rest)
     const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
     box_scene s;
@@ -172,7 +192,12 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
     const double dt = s.time_step();
     std::cerr << "shearing: contact tau0 " << tau0_c << " Pa, mu_p " << mu_c << " Pa s, m " << m_reg << " s, dt " << dt
               << " s, d/h " << st.mean_dh << ", k " << st.mean_k << ", packing " << st.packing << "\n";
-    std::vector<double> point_rate, point_gd, point_tau, point_err, creeping;
+    flow_curve fc;
+    auto& point_rate = fc.rate;
+    auto& point_gd = fc.slope;
+    auto& point_tau = fc.tau;
+    auto& point_err = fc.err;
+    auto& creeping = fc.creeping;
     std::size_t steps = 0;
     double previous = 0;
     for (double rate : o.rates) {
@@ -244,7 +269,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         point_err.push_back(std::sqrt(var / double(blocks)));
     }
     // least squares tau = tau0 + mu_p gammadot over the imposed rates
-    double tau_fit = std::numeric_limits<double>::quiet_NaN(), mu_fit = tau_fit;
+    double tau_fit = fc.tau0, mu_fit = fc.mu;
     if (point_rate.size() >= 2) {
         double sx = 0, sy = 0, sxx = 0, sxy = 0;
         const double k = double(point_rate.size());
@@ -257,6 +282,66 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         mu_fit = (k * sxy - sx * sy) / (k * sxx - sx * sx);
         tau_fit = (sy - mu_fit * sx) / k;
     }
+    fc.tau0 = tau_fit;
+    fc.mu = mu_fit;
+    fc.steps = steps;
+    fc.particles = s.size();
+    fc.dt = dt;
+    std::cerr << "fit: yield stress " << tau_fit << " Pa, plastic viscosity " << mu_fit << " Pa s\n";
+    return fc;
+}
+
+/// The a-priori compensation (main.cpp), or with --calibrate a calibration run first: the
+/// material on packing 1 (seed + 1000), its contacts compensated a priori, gives tau0_1 =
+/// a tau0_c1 and mu_1 = b mu_c1; the measured run on packing 2 (the seed) then gives its contacts
+/// tau0_c = tau0 / a and mu_c = mu_p / b. That
+/// assumes the material's parameters scale with the contacts' ones (a Bingham line in, a
+/// Bingham line out) and that the factors carry over to another packing: the second run
+/// tests both.
+inline int run(const options& o, std::chrono::steady_clock::time_point t_start) {
+    const auto [f_tau, f_mu] = isotropic_spinning_factors();
+    const double slowest = *std::min_element(o.rates.begin(), o.rates.end());
+    // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contacts, about
+    // half the imposed rate times d/h (the whole box shears at the imposed rate)
+    auto regularisation = [&](const packing& pk) { return o.m_reg > 0 ? o.m_reg : 5.0 / (0.5 * slowest * pk.st.mean_dh); };
+    auto a_priori = [&](const packing& pk) {
+        const double F_tau = f_tau * pk.st.sum_Ad / 3, F_mu = f_mu * pk.st.sum_Ad2h / 3;
+        return std::array<double, 4>{o.compensate ? o.tau0 / F_tau : o.tau0, o.compensate ? o.mu_p / F_mu : o.mu_p, F_tau, F_mu};
+    };
+    double a = 1, b = 1;
+    flow_curve cal;
+    double cal_tau0_c = 0, cal_mu_c = 0;
+    if (o.calibrate) {
+        std::cerr << "calibration run (seed " << o.seed + 1000 << ")\n";
+        const packing p1 = make_packing(o, o.seed + 1000);
+        const auto c1 = a_priori(p1);
+        cal_tau0_c = c1[0];
+        cal_mu_c = c1[1];
+        cal = shear(o, p1, cal_tau0_c, cal_mu_c, regularisation(p1));
+        a = cal.tau0 / cal_tau0_c;
+        b = cal.mu / cal_mu_c;
+        if (!(a > 0) || !(b > 0))
+            throw std::runtime_error("calibration: the first run's fit (yield stress " + std::to_string(cal.tau0) +
+                                     " Pa, plastic viscosity " + std::to_string(cal.mu) + " Pa s) is not a Bingham line");
+        std::cerr << "calibration factors: yield " << a << ", viscosity " << b << "\n";
+    }
+    const packing pk = make_packing(o, o.seed);
+    const structure& st = pk.st;
+    const double L = pk.L;
+    const auto c = a_priori(pk);
+    const double F_tau = c[2], F_mu = c[3];
+    const double tau0_c = o.calibrate ? o.tau0 / a : c[0];
+    const double mu_c = o.calibrate ? o.mu_p / b : c[1];
+    const double m_reg = regularisation(pk);
+    const flow_curve fc = shear(o, pk, tau0_c, mu_c, m_reg);
+    const auto& point_rate = fc.rate;
+    const auto& point_gd = fc.slope;
+    const auto& point_tau = fc.tau;
+    const auto& point_err = fc.err;
+    const auto& creeping = fc.creeping;
+    const double tau_fit = fc.tau0, mu_fit = fc.mu;
+    const std::size_t steps = fc.steps + cal.steps;
+    const double dt = fc.dt;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     examples::json_object out;
     out.add("cell", "lees-edwards")
@@ -285,13 +370,20 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         .add("coordination", st.mean_k)
         .add("regularisation", m_reg)
         .add("box", L)
-        .add("particles", s.size())
+        .add("calibrated", o.calibrate)
+        .add("calibration_yield_factor", a)
+        .add("calibration_viscosity_factor", b)
+        .add("calibration_yield_stress", cal.tau0)
+        .add("calibration_plastic_viscosity", cal.mu)
+        .add("calibration_shear_stress", cal.tau)
+        .add("particles", fc.particles)
         .add("steps", steps)
         .add("dt", dt)
         .add("seconds", seconds)
-        .add("particle_steps_per_second", double(steps) * double(s.size()) / seconds);
+        .add("particle_steps_per_second", double(steps) * double(fc.particles) / seconds);
     std::cout << out.str() << "\n";
     return 0;
 }
 
 }  // namespace shear_box
+}  // namespace
