@@ -67,6 +67,7 @@ const char* help = R"(usage: rheometer [options]          (SI units)
   --turn outer|inner      Couette: which cylinder turns (default outer: the centrifugal force then
                           presses the grains onto the driving wall instead of pulling them off it)
   --no-compensation       contacts get the wanted tau0 and mu_p as they are
+  --restitution E         box only: restitution of the normal contacts while shearing (default 0.3)
   --calibrate             box only: a calibration run on another packing (seed + 1000) first; its
                           fit over its contacts' parameters gives the factors a = tau0_1 / tau0_c
                           and b = mu_1 / mu_c, and the measured run's contacts get tau0 / a, mu_p / b
@@ -246,7 +247,7 @@ int main(int argc, char** argv) try {
     const examples::cli args(argc, argv, help,
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
-                              "box"},
+                              "box", "restitution"},
                              {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -270,7 +271,8 @@ int main(int argc, char** argv) try {
     if (cell == "lees-edwards") {
         shear_box::options o{tau0, mu_p, strain, rc, density, youngs, packing, args.number("regularisation", 0.0), rates,
                              check::positive("box", args.number("box", 10.0)), compensate, verbose,
-                             std::uint64_t(args.integer("seed", 1)), args.has("calibrate")};
+                             std::uint64_t(args.integer("seed", 1)), args.has("calibrate"),
+                             args.number("restitution", 0.3) /* the scene checks (0, 1] */};
         return shear_box::run(o, t_start);
     }
 

@@ -19,13 +19,14 @@ struct options {
     bool compensate, verbose;
     std::uint64_t seed;
     bool calibrate = false;  ///< a calibration run on another packing first (below)
+    double restitution = 0.3;  ///< of the normal contacts
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
 inline void build(box_scene& s, double L, const std::vector<grain>& grains, double tau0, double mu_p, double m,
-                  double density, double youngs, double rc, double rate) {
+                  double density, double youngs, double rc, double rate, double restitution) {
     const auto grain_mat = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "paste grain"});
-    s.set_default_interaction({.restitution = 0.3, .friction = 0.0});  // the liquid layer carries the shear
+    s.set_default_interaction({.restitution = restitution, .friction = 0.0});  // the liquid layer carries the shear
     auto liquids = liquid::water_cement_model();
     liquids.types[1].yield_stress = tau0 * u::pascals;
     liquids.types[1].plastic_viscosity = mu_p * u::pascal_seconds;
@@ -146,7 +147,7 @@ inline packing make_packing(const options& o, std::uint64_t seed) {
     double dt_elastic = 0;
     {
         box_scene relax;
-        build(relax, L0, grains, 0.0, 0.0, 1.0, o.density, o.youngs, o.rc, 0.0);
+        build(relax, L0, grains, 0.0, 0.0, 1.0, o.density, o.youngs, o.rc, 0.0, 0.3);
         dt_elastic = relax.critical_time_step().value();
         relax.set_time_step(0.3 * dt_elastic * u::seconds);
         std::cerr << "relaxing " << grains.size() << " grains in a periodic box, dt " << relax.time_step() << " s\n";
@@ -187,7 +188,7 @@ inline flow_curve shear(const options& o, const packing& pk, double tau0_c, doub
     // the viscous step bound of this packing (main.cpp: Gershgorin over the contacts at rest)
     const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
     box_scene s;
-    build(s, L, grains, tau0_c, mu_c, m_reg, o.density, o.youngs, o.rc, o.rates.front());
+    build(s, L, grains, tau0_c, mu_c, m_reg, o.density, o.youngs, o.rc, o.rates.front(), o.restitution);
     s.set_time_step(std::min(0.5 * dt_elastic, dt_viscous) * u::seconds, time_step_check::allow_unstable);
     const double dt = s.time_step();
     std::cerr << "shearing: contact tau0 " << tau0_c << " Pa, mu_p " << mu_c << " Pa s, m " << m_reg << " s, dt " << dt
