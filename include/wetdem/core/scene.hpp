@@ -2128,6 +2128,11 @@ private:
     /// appended) when a droplet is not that far: the caller rebuilds.
     template <class Due>
     bool insert_in_place(const Due& due) requires wet {
+        // its nearness test sees no periodic images: a periodic scene rebuilds instead
+        if constexpr (periodic) {
+            (void)due;
+            return false;
+        }
         if constexpr (!search_type::every_step) {
             const auto& x = col<field::position>();
             const auto& r = col<field::radius>();
