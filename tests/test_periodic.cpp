@@ -195,6 +195,49 @@ TEST_CASE("lees-edwards: sheared flow conserves the peculiar momentum through re
     CHECK(worst < 1e-9);
 }
 
+TEST_CASE("lees-edwards: between builds the pair loop sees every touching pair (a brute-force image search)") {
+    // the lists are rebuilt on the grains' displacement less the streaming one, plus the
+    // streaming motion's relative displacement across the list range. Every 10 steps an O(N^2)
+    // search over the nearest images finds the touching pairs: each must be listed with that
+    // image and have been evaluated as touching in the last step (its `closed` flag).
+    using rough_box = scene<contact::hertz_mindlin<>, neighbour::verlet_list<>, boundary::lees_edwards>;
+    for (const double skin : {4e-5, 4e-4}) {
+        CAPTURE(skin);
+        rough_box s;
+        s.neighbour_search().set_skin(skin * u::metres);
+        sheared_gas(s, 5, 400.0);  // streaming approach (~1 m/s over the list range) well above the noise
+        std::size_t touching = 0, missed = 0, wrong_image = 0;
+        for (int q = 0; q < 500; ++q) {
+            s.run(10);
+            const auto& x = s.particles().column<field::position>();
+            const auto& r = s.particles().column<field::radius>();
+            const auto& pl = s.pairs();
+            for (std::size_t i = 0; i < s.size(); ++i)
+                for (std::size_t j = i + 1; j < s.size(); ++j) {
+                    Eigen::Vector3d d = (x[j] - x[i]).template cast<double>().eigen();
+                    s.box().nearest(d);
+                    if (!(d.norm() < double(r[i] + r[j]))) continue;
+                    ++touching;
+                    bool seen = false;
+                    for (auto k = pl.topo.row[i]; k < pl.topo.row[i + 1]; ++k)
+                        if (pl.topo.partner[k] == j) {
+                            seen = pl.closed[k] != 0;
+                            // the listed image is the nearest one
+                            const Eigen::Vector3d through =
+                                (x[j] - x[i]).template cast<double>().eigen() + s.box().shift(pl.topo.image[k]);
+                            if (!((through - d).norm() < 1e-12)) ++wrong_image;
+                        }
+                    if (!seen) ++missed;
+                }
+        }
+        MESSAGE("skin " << skin << " m: " << s.rebuilds() << " rebuilds in 5000 steps, " << touching
+                        << " touching pairs checked, " << missed << " missed, " << wrong_image << " with another image");
+        CHECK(touching > 1000);
+        CHECK(missed == 0);
+        CHECK(wrong_image == 0);
+    }
+}
+
 TEST_CASE("lees-edwards: bad boxes are named") {
     sheared_box s;
     const auto m = s.add_material(grain);

@@ -417,6 +417,7 @@ public:
     void set_shear_rate(units::shear_rate rate) requires periodic {
         box_.shear_rate = check::finite("shear_rate", rate.si());
         update_images();
+        force_rebuild_ = true;  // the streaming displacement since the build assumes one rate
     }
     /// Scales the box and every position in it affinely about the box's lower corner by `factor`
     /// (a compression below 1), with the velocities left as they are; the lists are rebuilt at
@@ -505,6 +506,18 @@ public:
         const vec3<real> g = gravity_.cast<real>();
         real moved2 = 0;
         const bool deferred = finish_deferred_;
+        // in a periodic box the displacement less the streaming one since the build,
+        // gammadot (y0 - y_c) tau e_x: the bound on a gap's closing adds gammadot D tau (below)
+        [[maybe_unused]] real stream = 0, yc = 0;
+        if constexpr (periodic) {
+            stream = real(box_.shear_rate * (time_ + *dt_ - build_time_));
+            yc = real(box_.lo[1] + 0.5 * box_.size[1]);
+        }
+        [[maybe_unused]] auto peculiar = [=](const vec3<real>& xi, const vec3<real>& x0i) {
+            vec3<real> d = xi - x0i;
+            if constexpr (periodic) d[0] -= stream * (x0i[1] - yc);
+            return d;
+        };
         if constexpr (tracks_growth) {
             // displacement plus radius growth since the last build, the bound of a gap's closing
             const auto* x = store_.template data<field::position>();
@@ -514,7 +527,7 @@ public:
             moved2 = integrator::advance(store_, dt, [=, this](std::size_t i) {
                 f[i] = m[i] * g;
                 if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
-                const real d = (x[i] - x0[i]).norm() + std::max(real(0), r[i] - r0[i]);
+                const real d = peculiar(x[i], x0[i]).norm() + std::max(real(0), r[i] - r0[i]);
                 return d * d;
             }, deferred);
         } else if constexpr (store_type::template has<field::reference_position>) {
@@ -523,7 +536,7 @@ public:
             moved2 = integrator::advance(store_, dt, [=, this](std::size_t i) {
                 f[i] = m[i] * g;
                 if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
-                return (x[i] - x0[i]).squaredNorm();
+                return peculiar(x[i], x0[i]).squaredNorm();
             }, deferred);
         } else {
             integrator::advance(store_, dt, [=, this](std::size_t i) {
@@ -535,9 +548,10 @@ public:
         time_ += *dt_;
         ++steps_;
         if constexpr (periodic) {
-            const double slide = box_.sliding_speed() * *dt_;
-            box_.offset += slide;
-            offset_moved_ += std::abs(slide);
+            box_.offset += box_.sliding_speed() * *dt_;
+            // two particles' streaming displacements since the build differ by gammadot dy tau,
+            // |dy| < D for every pair that can meet (a pair further apart in y stays apart)
+            stream_closing_ = std::abs(box_.shear_rate) * stream_reach_ * (time_ - build_time_);
             update_images();
         }
         auto lap = [&](double& phase) {
@@ -550,7 +564,7 @@ public:
         // a pair can have closed since the last build only if its gap then was below twice the
         // largest displacement since (float rounding of the gaps covered by the margin)
         reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + 1e-4 * search_.skin());
-        if constexpr (periodic) reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + offset_moved_ + 1e-4 * search_.skin());
+        if constexpr (periodic) reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + stream_closing_ + 1e-4 * search_.skin());
         if (needs_rebuild(moved2)) {
             check_finite_state();
             rebuild_neighbours();
@@ -814,7 +828,8 @@ private:
         history(s.pairs_.state, s.pairs_.closed);
         if constexpr (periodic) {
             // the box (set-up, but scale_box changes it), its offset and the images of the list
-            ar(s.box_.lo, s.box_.size, s.box_.shear_rate, s.box_.offset, s.box_set_, s.force_rebuild_, s.offset_moved_,
+            ar(s.box_.lo, s.box_.size, s.box_.shear_rate, s.box_.offset, s.box_set_, s.force_rebuild_, s.build_time_,
+               s.stream_reach_, s.stream_closing_,
                s.pairs_.topo.image, s.virial_, s.virial_wet_);
             if constexpr (Archive::loading) s.update_images();
         }
@@ -1232,9 +1247,10 @@ private:
         }
     }
 
-    /// Brings every particle back into the periodic box (and the offset into [0, L_x)).
+    /// Brings every particle back into the periodic box (and the offset into [-L_x/2, L_x/2]:
+    /// then every nearest image is within one box in x, periodic_box::nearest).
     void wrap_into_box() requires periodic {
-        box_.offset -= std::floor(box_.offset / box_.size[0]) * box_.size[0];
+        box_.offset -= std::round(box_.offset / box_.size[0]) * box_.size[0];
         auto* x = store_.template data<field::position>();
         auto* v = store_.template data<field::velocity>();
         for (std::size_t i = 0; i < store_.size(); ++i) box_.wrap(x[i], v[i]);
@@ -1254,11 +1270,11 @@ private:
             return true;
         } else {
             // radii that grew (liquid uptake) close gaps as displacements do; in a periodic box
-            // the images across the y faces slid by offset_moved_ on top
+            // the streaming motion's relative displacement of two particles on top
             double half = 0.5 * search_.skin() - growth_;
             if constexpr (periodic) {
                 if (force_rebuild_) return ++rebuild_causes_.particles, true;
-                half -= 0.5 * offset_moved_;
+                half -= 0.5 * stream_closing_;
             }
             if (!(half > 0) || !(double(moved2) <= half * half)) return ++rebuild_causes_.particles, true;
             for (const auto& w : planes_)
@@ -1279,7 +1295,11 @@ private:
         if constexpr (periodic) {
             periodic_search_.build(store_.template data<field::position>(), store_.template data<field::radius>(),
                                    store_.size(), list_range_ + search_.skin(), box_, fresh_);
-            offset_moved_ = 0;
+            double rmax = 0;
+            for (const auto& q : col<field::radius>()) rmax = std::max(rmax, double(q));
+            stream_reach_ = 2 * rmax + list_range_ + search_.skin();
+            stream_closing_ = 0;
+            build_time_ = time_;
             force_rebuild_ = false;
         } else {
             search_.build(store_, list_range_, fresh_);
@@ -2700,7 +2720,9 @@ private:
     // offset, the offset's slide since the last build, the threads' virial sums
     periodic_box box_{};
     bool box_set_ = false, force_rebuild_ = false;
-    double offset_moved_ = 0;
+    double build_time_ = 0;      ///< when the lists were built (the streaming displacement's start)
+    double stream_reach_ = 0;    ///< D: the largest y distance of two particles that can meet
+    double stream_closing_ = 0;  ///< gammadot D (t - build_time_)
     std::array<vec3<real>, 27> image_shift_{}, image_velocity_{};
     neighbour::periodic_cells periodic_search_;
     Eigen::Matrix3d virial_ = Eigen::Matrix3d::Zero(), virial_wet_ = Eigen::Matrix3d::Zero();

@@ -43,7 +43,8 @@ struct lees_edwards {
 }  // namespace boundary
 
 /// The box at run time: its lower corner and edge lengths (m), the shear rate (1/s) and the
-/// present offset delta of the images across the y faces (m, kept in [0, L_x) at the builds).
+/// present offset delta of the images across the y faces (m, brought into [-L_x/2, L_x/2] at
+/// the builds: then the nearest image of two particles in the box is at most one box away in x).
 struct periodic_box {
     Eigen::Vector3d lo = Eigen::Vector3d::Zero(), size = Eigen::Vector3d::Ones();
     double shear_rate = 0;
@@ -70,7 +71,8 @@ struct periodic_box {
     double streaming_velocity(double y) const noexcept { return shear_rate * (y - (lo[1] + 0.5 * size[1])); }
 
     /// The nearest image of a partner at separation d = x_j - x_i (both in or near the box):
-    /// returns its code and adds its shift to d.
+    /// adds its shift to d and returns its code. The code is exact while |delta| <= L_x/2 (as at
+    /// the builds); beyond, an image two boxes away in x has no code and d alone is right.
     int nearest(Eigen::Vector3d& d) const noexcept {
         const int ny = -int(std::lround(d[1] / size[1]));
         d[1] += ny * size[1];
