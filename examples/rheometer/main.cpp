@@ -172,18 +172,20 @@ std::vector<double> parse_list(const std::string& t) {
     return v;
 }
 
-/// Contacts of the packing (outer spheres overlapping; walls other than the plates count as
-/// neighbours): coordination per particle and the sums of eq. (4)'s A d and A d^2 / h.
+/// Contacts of a packing (outer spheres overlapping): coordination per particle and the sums of
+/// eq. (4)'s A d and A d^2 / h over the cell's volume V, with the viscous step bound.
 struct structure {
     double sum_Ad = 0, sum_Ad2h = 0, mean_k = 0, mean_dh = 0, packing = 0;
     double max_damping_rate = 0;  ///< max over particles of sum_c A_c / h_c / m (per unit viscosity)
     std::size_t contacts = 0;
 };
-structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_min) {
+/// `separation(i, j)`: x_j - x_i (in a periodic box, to the nearest image); `walls(i)`: the walls
+/// i's outer sphere overlaps, counted as neighbours.
+template <class Scene, class Separation, class Walls>
+structure measure_bonds(const Scene& s, double V, double h_min, Separation separation, Walls walls) {
     const auto& p = s.particles();
-    const auto& x = p.column<field::position>();
-    const auto& r = p.column<field::radius>();
-    const auto& c = p.column<field::core_radius>();
+    const auto& r = p.template column<field::radius>();
+    const auto& c = p.template column<field::core_radius>();
     const std::size_t n = p.size();
     std::vector<int> k(n, 0);
     struct bond {
@@ -194,11 +196,9 @@ structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_
     double vol = 0;
     for (std::size_t i = 0; i < n; ++i) {
         vol += 4.0 / 3.0 * std::numbers::pi * std::pow(double(r[i]), 3);
-        const double rho = std::hypot(double(x[i][0]), double(x[i][1]));
-        if (rho - g.r_in < r[i]) ++k[i];
-        if (g.r_out - rho < r[i]) ++k[i];
+        k[i] += walls(i);
         for (std::size_t j = i + 1; j < n; ++j) {
-            const double d = (x[j] - x[i]).norm();
+            const double d = separation(i, j).norm();
             if (d < r[i] + r[j]) {
                 ++k[i];
                 ++k[j];
@@ -208,35 +208,68 @@ structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_
         }
     }
     structure st;
-    const double V = std::numbers::pi * (g.r_out * g.r_out - g.r_in * g.r_in) * g.height;
-    for (const auto& b : bonds) {
-        const double ri = r[b.i], rj = r[b.j], ci = c[b.i], cj = c[b.j];
-        const double rr = contact::suspension::rumpf_radius(ri, rj);
-        const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
-        const double kk = std::max(1.0, 0.5 * (k[b.i] + k[b.j]));
-        const double A = contact::suspension::rumpf_area(rr, phi, kk);
-        st.sum_Ad += A * b.d / V;
-        st.sum_Ad2h += A * b.d * b.d / b.h / V;
-        st.mean_dh += b.d / b.h;
-    }
     std::vector<double> row(n, 0.0);
     for (const auto& b : bonds) {
         const double ri = r[b.i], rj = r[b.j], ci = c[b.i], cj = c[b.j];
         const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
         const double A = contact::suspension::rumpf_area(contact::suspension::rumpf_radius(ri, rj), phi,
                                                          std::max(1.0, 0.5 * (k[b.i] + k[b.j])));
+        st.sum_Ad += A * b.d / V;
+        st.sum_Ad2h += A * b.d * b.d / b.h / V;
+        st.mean_dh += b.d / b.h;
         row[b.i] += A / b.h;
         row[b.j] += A / b.h;
     }
-    const auto& mass = p.column<field::mass>();
+    const auto& mass = p.template column<field::mass>();
     for (std::size_t i = 0; i < n; ++i) st.max_damping_rate = std::max(st.max_damping_rate, row[i] / double(mass[i]));
     st.contacts = bonds.size();
     st.mean_dh /= double(std::max<std::size_t>(1, bonds.size()));
     double ks = 0;
     for (int v : k) ks += v;
-    st.mean_k = ks / double(n);
+    st.mean_k = ks / double(std::max<std::size_t>(1, n));
     st.packing = vol / V;
     return st;
+}
+/// The Couette gap: the cylinders count as neighbours, the end plates (liquid slip) do not.
+structure measure_structure(const rheo_scene& s, const geometry_si& g, double h_min) {
+    const auto& x = s.particles().column<field::position>();
+    const auto& r = s.particles().column<field::radius>();
+    const double V = std::numbers::pi * (g.r_out * g.r_out - g.r_in * g.r_in) * g.height;
+    return measure_bonds(
+        s, V, h_min, [&](std::size_t i, std::size_t j) { return x[j] - x[i]; },
+        [&](std::size_t i) {
+            const double rho = std::hypot(double(x[i][0]), double(x[i][1]));
+            return int(rho - g.r_in < r[i]) + int(g.r_out - rho < r[i]);
+        });
+}
+
+/// What both cells report of the fit and of the compensation.
+struct bingham_report {
+    double yield_stress, plastic_viscosity, wanted_yield_stress, wanted_plastic_viscosity;
+    bool compensated;
+    double contact_yield_stress, contact_plastic_viscosity, F_tau, F_mu, f_tau, f_mu;
+    structure st;
+    double regularisation;
+};
+void add_bingham(examples::json_object& out, const bingham_report& b) {
+    const double t0 = b.wanted_yield_stress, mu = b.wanted_plastic_viscosity;
+    out.add("yield_stress", b.yield_stress)
+        .add("plastic_viscosity", b.plastic_viscosity)
+        .add("wanted_yield_stress", t0)
+        .add("wanted_plastic_viscosity", mu)
+        .add("yield_stress_error", t0 > 0 ? (b.yield_stress - t0) / t0 : b.yield_stress)
+        .add("plastic_viscosity_error", (b.plastic_viscosity - mu) / mu)
+        .add("compensated", b.compensated)
+        .add("contact_yield_stress", b.contact_yield_stress)
+        .add("contact_plastic_viscosity", b.contact_plastic_viscosity)
+        .add("F_tau", b.F_tau)
+        .add("F_mu", b.F_mu)
+        .add("f_tau", b.f_tau)
+        .add("f_mu", b.f_mu)
+        .add("mean_d_over_h", b.st.mean_dh)
+        .add("packing", b.st.packing)
+        .add("coordination", b.st.mean_k)
+        .add("regularisation", b.regularisation);
 }
 
 }  // namespace
@@ -461,25 +494,9 @@ int main(int argc, char** argv) try {
         .add("shear_stress", point_tau)
         .add("rate_of_point", point_rate)
         .add("unyielded_rates", unyielded)
-        .add("creeping_rates", creeping)
-        .add("yield_stress", tau_fit)
-        .add("plastic_viscosity", mu_fit)
-        .add("wanted_yield_stress", tau0)
-        .add("wanted_plastic_viscosity", mu_p)
-        .add("yield_stress_error", tau0 > 0 ? (tau_fit - tau0) / tau0 : tau_fit)
-        .add("plastic_viscosity_error", (mu_fit - mu_p) / mu_p)
-        .add("compensated", compensate)
-        .add("contact_yield_stress", tau0_c)
-        .add("contact_plastic_viscosity", mu_c)
-        .add("F_tau", F_tau)
-        .add("F_mu", F_mu)
-        .add("f_tau", f_tau)
-        .add("f_mu", f_mu)
-        .add("mean_d_over_h", st.mean_dh)
-        .add("packing", st.packing)
-        .add("coordination", st.mean_k)
-        .add("regularisation", m_reg)
-        .add("particles", s.particles().size())
+        .add("creeping_rates", creeping);
+    add_bingham(out, {tau_fit, mu_fit, tau0, mu_p, compensate, tau0_c, mu_c, F_tau, F_mu, f_tau, f_mu, st, m_reg});
+    out.add("particles", s.particles().size())
         .add("steps", steps)
         .add("dt", dt)
         .add("seconds", seconds)

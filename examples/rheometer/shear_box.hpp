@@ -43,61 +43,17 @@ inline void build(box_scene& s, double L, const std::vector<grain>& grains, doub
     s.set_max_initial_overlap(0.6);
 }
 
-/// The packing's contacts through the nearest images: coordination, eq. (4)'s sums, the
-/// viscous step bound (as the Couette cell's measure_structure).
-struct structure {
-    double sum_Ad = 0, sum_Ad2h = 0, mean_k = 0, mean_dh = 0, packing = 0, max_damping_rate = 0;
-    std::size_t contacts = 0;
-};
+/// The packing's contacts through the nearest images (main.cpp's measure_bonds; no walls).
 inline structure measure(const box_scene& s, double h_min) {
-    const auto& p = s.particles();
-    const auto& x = p.column<field::position>();
-    const auto& r = p.column<field::radius>();
-    const auto& c = p.column<field::core_radius>();
-    const auto& mass = p.column<field::mass>();
-    const std::size_t n = p.size();
-    struct bond {
-        std::size_t i, j;
-        double d, h;
-    };
-    std::vector<bond> bonds;
-    std::vector<int> k(n, 0);
-    double vol = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        vol += 4.0 / 3.0 * std::numbers::pi * std::pow(double(r[i]), 3);
-        for (std::size_t j = i + 1; j < n; ++j) {
+    const auto& x = s.particles().column<field::position>();
+    return measure_bonds(
+        s, s.box_volume(), h_min,
+        [&](std::size_t i, std::size_t j) {
             Eigen::Vector3d d = (x[j] - x[i]).template cast<double>().eigen();
             s.box().nearest(d);
-            if (d.norm() < r[i] + r[j]) {
-                ++k[i];
-                ++k[j];
-                const double h = std::max((r[i] - c[i]) + (r[j] - c[j]) - (r[i] + r[j] - d.norm()), h_min);
-                bonds.push_back({i, j, d.norm(), h});
-            }
-        }
-    }
-    structure st;
-    const double V = s.box_volume();
-    std::vector<double> row(n, 0.0);
-    for (const auto& b : bonds) {
-        const double ri = r[b.i], rj = r[b.j], ci = c[b.i], cj = c[b.j];
-        const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
-        const double A = contact::suspension::rumpf_area(contact::suspension::rumpf_radius(ri, rj), phi,
-                                                         std::max(1.0, 0.5 * (k[b.i] + k[b.j])));
-        st.sum_Ad += A * b.d / V;
-        st.sum_Ad2h += A * b.d * b.d / b.h / V;
-        st.mean_dh += b.d / b.h;
-        row[b.i] += A / b.h;
-        row[b.j] += A / b.h;
-    }
-    for (std::size_t i = 0; i < n; ++i) st.max_damping_rate = std::max(st.max_damping_rate, row[i] / double(mass[i]));
-    st.contacts = bonds.size();
-    st.mean_dh /= double(std::max<std::size_t>(1, bonds.size()));
-    double ks = 0;
-    for (int v : k) ks += v;
-    st.mean_k = ks / double(std::max<std::size_t>(1, n));
-    st.packing = vol / V;
-    return st;
+            return d;
+        },
+        [](std::size_t) { return 0; });
 }
 
 /// Adds (dg) (y - y_c) e_x to every velocity and -dg/2 e_z to every spin: the affine part of a
@@ -352,25 +308,9 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         .add("shear_stress_error", point_err)
         .add("rate_of_point", point_rate)
         .add("unyielded_rates", std::vector<double>{})
-        .add("creeping_rates", creeping)
-        .add("yield_stress", tau_fit)
-        .add("plastic_viscosity", mu_fit)
-        .add("wanted_yield_stress", o.tau0)
-        .add("wanted_plastic_viscosity", o.mu_p)
-        .add("yield_stress_error", o.tau0 > 0 ? (tau_fit - o.tau0) / o.tau0 : tau_fit)
-        .add("plastic_viscosity_error", (mu_fit - o.mu_p) / o.mu_p)
-        .add("compensated", o.compensate)
-        .add("contact_yield_stress", tau0_c)
-        .add("contact_plastic_viscosity", mu_c)
-        .add("F_tau", F_tau)
-        .add("F_mu", F_mu)
-        .add("f_tau", f_tau)
-        .add("f_mu", f_mu)
-        .add("mean_d_over_h", st.mean_dh)
-        .add("packing", st.packing)
-        .add("coordination", st.mean_k)
-        .add("regularisation", m_reg)
-        .add("box", L)
+        .add("creeping_rates", creeping);
+    add_bingham(out, {tau_fit, mu_fit, o.tau0, o.mu_p, o.compensate, tau0_c, mu_c, F_tau, F_mu, f_tau, f_mu, st, m_reg});
+    out.add("box", L)
         .add("calibrated", o.calibrate)
         .add("calibration_yield_factor", a)
         .add("calibration_viscosity_factor", b)
