@@ -563,8 +563,10 @@ public:
         move_walls(time_);
         // a pair can have closed since the last build only if its gap then was below twice the
         // largest displacement since (float rounding of the gaps covered by the margin)
-        reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + 1e-4 * search_.skin());
-        if constexpr (periodic) reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + stream_closing_ + 1e-4 * search_.skin());
+        // (in a periodic box plus the streaming motion's relative displacement)
+        double streaming = 0;
+        if constexpr (periodic) streaming = stream_closing_;
+        reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + streaming + 1e-4 * search_.skin());
         if (needs_rebuild(moved2)) {
             check_finite_state();
             rebuild_neighbours();
@@ -1295,9 +1297,7 @@ private:
         if constexpr (periodic) {
             periodic_search_.build(store_.template data<field::position>(), store_.template data<field::radius>(),
                                    store_.size(), list_range_ + search_.skin(), box_, fresh_);
-            double rmax = 0;
-            for (const auto& q : col<field::radius>()) rmax = std::max(rmax, double(q));
-            stream_reach_ = 2 * rmax + list_range_ + search_.skin();
+            stream_reach_ = periodic_search_.cutoff();
             stream_closing_ = 0;
             build_time_ = time_;
             force_rebuild_ = false;
@@ -2397,14 +2397,19 @@ private:
         for (int a = 0; a < 3; ++a)
             for (int c = 0; c < 3; ++c) w(a, c) += d[a] * f[c];
     }
-    /// The threads' virial sums into virial_ (added to it: the bridge pass's after the contacts').
-    void collect_virial(bool add) requires periodic {
-        if (!add) virial_.setZero();
-        if (add) virial_wet_.setZero();
+    /// The threads' virial sums (zeroed for the next pass) into virial_: the contact pass's
+    /// replace it, the bridge pass's are added and also kept as virial_wet_.
+    void collect_virial(bool bridge_pass) requires periodic {
+        Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
         for (auto& w : virial_threads_) {
-            virial_ += w.value;
-            if (add) virial_wet_ += w.value;
+            sum += w.value;
             w.value.setZero();
+        }
+        if (bridge_pass) {
+            virial_wet_ = sum;
+            virial_ += sum;
+        } else {
+            virial_ = sum;
         }
     }
 
@@ -2423,8 +2428,12 @@ private:
         const std::size_t n = store_.size();
         const std::size_t nw = walls_.size();
         if constexpr (periodic) {
-            virial_threads_.resize(std::size_t(std::max(1, max_threads())));
-            for (auto& w : virial_threads_) w.value.setZero();
+            // the slots are zeroed by collect_virial after each pass; new ones here
+            const std::size_t slots = std::size_t(std::max(1, max_threads()));
+            if (virial_threads_.size() != slots) {
+                virial_threads_.resize(slots);
+                for (auto& w : virial_threads_) w.value.setZero();
+            }
         }
         if (!use_threads(n)) {
             if (batches_.empty()) batches_.emplace_back(std::make_unique<batch_type>());

@@ -50,11 +50,9 @@ struct periodic_box {
     double shear_rate = 0;
     double offset = 0;
 
-    /// Image code of the shift (nx, ny, nz) in {-1, 0, 1}^3: 0..26; code 13 is no shift.
+    /// Image code of the shift (nx, ny, nz) in {-1, 0, 1}^3: 0..26, 13 is no shift, and 26 - c
+    /// the opposite shift (pair_list::remap relies on that).
     static constexpr int code(int nx, int ny, int nz) noexcept { return (nx + 1) + 3 * (ny + 1) + 9 * (nz + 1); }
-    static constexpr int no_image = 13;
-    /// The code of the opposite shift (the same pair seen from its partner).
-    static constexpr std::uint8_t opposite(std::uint8_t c) noexcept { return std::uint8_t(26 - c); }
     static constexpr int ny_of(int c) noexcept { return (c / 3) % 3 - 1; }
 
     /// Velocity of the top image relative to the box: gammadot L_y (m/s).
@@ -62,7 +60,7 @@ struct periodic_box {
 
     /// Where the image c of a particle at the origin sits.
     Eigen::Vector3d shift(int c) const noexcept {
-        const int nx = c % 3 - 1, ny = (c / 3) % 3 - 1, nz = c / 9 - 1;
+        const int nx = c % 3 - 1, ny = ny_of(c), nz = c / 9 - 1;
         return {nx * size[0] + ny * offset, ny * size[1], nz * size[2]};
     }
     Eigen::Vector3d velocity_shift(int c) const noexcept { return {ny_of(c) * sliding_speed(), 0.0, 0.0}; }
@@ -89,15 +87,11 @@ struct periodic_box {
     template <class V>
     void wrap(V& x, V& v) const {
         using T = std::decay_t<decltype(x[0])>;
-        for (int guard = 0; guard < 4 && double(x[1]) >= lo[1] + size[1]; ++guard) {
-            x[1] -= T(size[1]);
-            x[0] -= T(offset);
-            v[0] -= T(sliding_speed());
-        }
-        for (int guard = 0; guard < 4 && double(x[1]) < lo[1]; ++guard) {
-            x[1] += T(size[1]);
-            x[0] += T(offset);
-            v[0] += T(sliding_speed());
+        const double n = std::floor((double(x[1]) - lo[1]) / size[1]);  // the faces crossed
+        if (n != 0) {
+            x[1] -= T(n * size[1]);
+            x[0] -= T(n * offset);
+            v[0] -= T(n * sliding_speed());
         }
         for (int d : {0, 2}) {
             const double f = std::floor((double(x[d]) - lo[d]) / size[d]);
@@ -119,6 +113,7 @@ public:
         double rmax = 0;
         for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, double(r[i]));
         const double h = 2 * rmax + extra;
+        cutoff_ = h;
         for (int d = 0; d < 3; ++d) {
             dims_[d] = std::max<std::int64_t>(1, std::int64_t(std::floor(box.size[d] / h)));
             if (dims_[d] < 3)
@@ -185,12 +180,17 @@ public:
         }
     }
 
+    /// The cell width's lower bound of the last build: 2 r_max + extra, the largest distance of
+    /// two particles that can be listed.
+    double cutoff() const noexcept { return cutoff_; }
+
 private:
     std::int64_t cell(double s, int d) const noexcept {
         return std::clamp<std::int64_t>(std::int64_t(s / width_[d]), 0, dims_[d] - 1);
     }
     std::int64_t dims_[3]{1, 1, 1};
     double width_[3]{1, 1, 1};
+    double cutoff_ = 0;
     std::vector<std::uint32_t> cell_of_, start_, sorted_, fill_;
     std::vector<std::pair<std::uint32_t, std::uint8_t>> row_;
 };
