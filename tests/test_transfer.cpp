@@ -639,12 +639,16 @@ struct paste_setup {
 
 TEST_CASE("threads: the threaded bridge and suspension pass gives the serial result to round-off") {
     // a touching lattice of planes of moist grains (just below their capacity: bridges) and of
-    // paste particles (at capacity: suspensions), random velocities, serial and on 2 threads
+    // paste particles (at capacity: suspensions), random velocities, serial and on 2 threads; on
+    // a plane floor and on a mesh floor (their wall bridges and layers run on the threads too)
     struct outcome {
         std::vector<vec3<double>> x, v;
         std::size_t bridges = 0, suspension_pairs = 0;
+        Eigen::Vector3d floor_force;
     };
-    auto final_state = [](int threads) {
+    for (const bool mesh : {false, true}) {
+    CAPTURE(mesh);
+    auto final_state = [mesh](int threads) {
         paste_setup b;
         auto& s = b.s;
         const transfer::initial_liquid<2> moist{0.999 * b.cap * u::cubic_metres, {1.0, 0.0}, 1e-5 * u::metres};
@@ -658,11 +662,15 @@ TEST_CASE("threads: the threaded bridge and suspension pass gives the serial res
                     s.add_particle({u::xyz(i * a, j * a, b.ro + k * a) * u::metres, b.rc * u::metres, b.cement, v},
                                    i % 2 == 0 ? b.paste : moist);
                 }
-        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, b.cement);
+        const std::vector<Eigen::Vector3d> sq{{-0.02, -0.02, 0}, {0.03, -0.02, 0}, {0.03, 0.03, 0}, {-0.02, 0.03, 0}};
+        const std::vector<std::array<std::uint32_t, 3>> tri{{0, 1, 2}, {0, 2, 3}};
+        const auto floor = mesh ? s.add_wall(geometry::triangle_mesh::from_indexed(sq, tri, "floor"), b.cement)
+                                : s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, b.cement);
         s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
         s.set_time_step(0.5 * s.critical_time_step());
         run_on_threads(s, threads, 1500);
         outcome o;
+        o.floor_force = s.wall_force(floor).si();
         for (const auto& p : s.particles().column<field::position>()) o.x.push_back(p.template cast<double>());
         for (const auto& p : s.particles().column<field::velocity>()) o.v.push_back(p.template cast<double>());
         o.bridges = s.bridge_count();
@@ -686,6 +694,9 @@ TEST_CASE("threads: the threaded bridge and suspension pass gives the serial res
     CHECK(two.suspension_pairs == one.suspension_pairs);
     CHECK(worst < 1e-9);
     CHECK(worst_v < 1e-12 * vmax);  // round-off (dropping the deferred shares gives 7e-3 of vmax)
+    CHECK((one.floor_force - two.floor_force).norm() < 1e-9 * one.floor_force.norm());
+    CHECK(one.floor_force.norm() > 0);
+    }
 }
 
 TEST_CASE("suspension: two suspension particles sliding past each other feel the Bingham force of eq. (4)") {
@@ -730,6 +741,75 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
     CHECK(ft.dot(vt) < 0);  // it opposes the sliding
     // the time-step limit names the suspension contacts when they are the stiffest
     CHECK(s.critical_time_step().value() > 0);
+}
+
+TEST_CASE("suspension, film_contact layer: a film-film contact carries eq. (4) on the whole relative velocity, no elastic force") {
+    // Figure 6: two suspension particles whose films overlap and whose cores do not. With
+    // film_contact::layer the dry law sees the cores only, so the film-film contact's force is
+    // eq. (4) alone, with gammadot = |v_rel| / h and the force opposing v_rel (shear and squeeze)
+    for (const bool cores_touch : {false, true}) {
+        CAPTURE(cores_touch);
+        paste_setup b;
+        auto& s = b.s;
+        s.set_default_interaction({.restitution = 1.0, .friction = 0.0});  // no damping: Hertz alone
+        s.set_suspension({.regularisation = 0.5 * u::seconds, .min_layer = 1e-5 * u::metres,
+                          .films = wet_contact::film_contact::layer});
+        const double rc = b.rc, ro = b.ro;
+        // film-film: the outer spheres overlap by 0.02 mm; core-core: the cores by 2 um
+        const double dist0 = cores_touch ? 2 * rc - 2e-6 : 2 * ro - 0.02e-3;
+        s.add_particle({u::xyz(0.0, 0.0, 0.0) * u::metres, rc * u::metres, b.cement,
+                        u::xyz(0.004, 0.01, 0.0) * u::metres_per_second},
+                       b.paste);  // approaching and sliding
+        s.add_particle({u::xyz(dist0, 0.0, 0.0) * u::metres, rc * u::metres, b.cement}, b.paste);
+        s.set_max_initial_overlap(0.9);
+        s.set_time_step(0.5 * s.critical_time_step());
+        s.step();
+        REQUIRE(s.moisture_state(0) == liquid::state::suspension);
+        REQUIRE(s.suspension_contact_count() == 1);
+        const auto& p = s.particles();
+        const double dt = s.time_step();
+        auto half = [&](std::size_t i) {
+            return (p.column<field::velocity>()[i].eigen() -
+                    0.5 * dt * p.column<field::force>()[i].eigen() / double(p.column<field::mass>()[i])).eval();
+        };
+        auto spin = [&](std::size_t i) {
+            return (p.column<field::angular_velocity>()[i].eigen() -
+                    0.5 * dt * p.column<field::torque>()[i].eigen() * double(p.column<field::inv_inertia>()[i])).eval();
+        };
+        const Eigen::Vector3d xi = p.column<field::position>()[0].eigen(), xj = p.column<field::position>()[1].eigen();
+        const double r0 = p.column<field::radius>()[0], r1 = p.column<field::radius>()[1], dist = (xj - xi).norm();
+        const Eigen::Vector3d n = (xj - xi) / dist;
+        const Eigen::Vector3d vrel = half(0) - half(1) + spin(0).cross(r0 * n) + spin(1).cross(r1 * n);
+        // eq. (4) on the whole relative velocity: tau0 20 Pa, mu_p 0.1 Pa s, m 0.5 s
+        const double h = std::max(1e-5, (r0 - rc) + (r1 - rc) - (r0 + r1 - dist));
+        const double g = vrel.norm() / h;
+        const double tau = 20.0 * (1 - std::exp(-0.5 * g)) + 0.1 * g;
+        const double phi = (2 * rc * rc * rc) / (r0 * r0 * r0 + r1 * r1 * r1), k = 1;
+        const double r = 2 * r0 * r1 / (r0 + r1);
+        const Eigen::Vector3d layer = -4 * std::numbers::pi * r * r * tau / (phi * k) * vrel.normalized();
+        // Hertz between the cores (R* = rc / 2, E* = E / (2 (1 - nu^2))), repulsive, on i along -n
+        const double delta = std::max(0.0, 2 * rc - dist);
+        const double e_star = 5e6 / (2 * (1 - 0.3 * 0.3));
+        const Eigen::Vector3d hertz = -4.0 / 3.0 * e_star * std::sqrt(0.5 * rc) * std::pow(delta, 1.5) * n;
+        const Eigen::Vector3d f0 = p.column<field::force>()[0].eigen();
+        MESSAGE("core overlap " << delta << " m, layer h " << h << " m, gammadot " << g << " 1/s: force " << f0.transpose()
+                                << " N, eq. (4) " << layer.transpose() << " N + Hertz " << hertz.norm() << " N");
+        CHECK((f0 - layer - hertz).norm() < 1e-9 * (layer.norm() + hertz.norm()));
+        CHECK(layer.dot(n) < 0);  // the squeeze resists the approach: a normal part
+        if (!cores_touch) CHECK(delta == 0.0);
+        else CHECK(hertz.norm() > 0.1 * layer.norm());
+    }
+    // the elastic default keeps Hertz on the outer spheres: the same film-film pair is repelled
+    paste_setup b;
+    auto& s = b.s;
+    s.add_particle({u::xyz(0.0, 0.0, 0.0) * u::metres, b.rc * u::metres, b.cement}, b.paste);
+    s.add_particle({u::xyz(2 * b.ro - 0.02e-3, 0.0, 0.0) * u::metres, b.rc * u::metres, b.cement}, b.paste);
+    s.set_time_step(0.5 * s.critical_time_step());
+    s.step();
+    CHECK(s.particles().column<field::force>()[0][0] < 0);
+    wet_contact::suspension_parameters bad;
+    bad.films = wet_contact::film_contact(7);
+    CHECK_THROWS_WITH_AS(s.set_suspension(bad), doctest::Contains("films"), invalid_parameter);
 }
 
 TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its film, a liquid-slip wall none") {

@@ -71,6 +71,12 @@ const char* help = R"(usage: rheometer [options]          (SI units)
   --calibrate             box only: a calibration run on another packing (seed + 1000) first; its
                           fit over its contacts' parameters gives the factors a = tau0_1 / tau0_c
                           and b = mu_1 / mu_c, and the measured run's contacts get tau0 / a, mu_p / b
+  --calibration-runs K    box only: K calibration runs on packing 1 (default 1); after the first,
+                          Broyden steps on the map from the contacts' (tau0, mu_p) to the fitted ones
+  --films elastic|layer   box only: how two suspension particles meet (wet_contact::film_contact):
+                          elastic (default) the dry law on the outer spheres and eq. (4) on the
+                          slip; layer the dry law on the cores and eq. (4) on the whole relative
+                          velocity, the only force of a film-film contact (Figure 6)
   --verbose               the pressing, relaxation and angular velocity profiles on stderr
   --threads T             threads (default 1)
   --seed S                packing seed (default 1)
@@ -88,7 +94,9 @@ plastic_viscosity_error (relative), contact_yield_stress, contact_plastic_viscos
 F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
 particle_steps_per_second; the box adds box (edge, m), calibrated, calibration_yield_factor and
 calibration_viscosity_factor (a, b), calibration_yield_stress, calibration_plastic_viscosity and
-calibration_shear_stress (the calibration run's fit and points; NaN and [] without one).
+calibration_shear_stress (the last calibration run's fit and points; NaN and [] without one),
+calibration_runs, and per calibration run calibration_contact_yield_stress,
+calibration_contact_plastic_viscosity, calibration_fit_yield_stress, calibration_fit_plastic_viscosity.
 )";
 using namespace wetdem;
 namespace u = wetdem::units;
@@ -98,7 +106,8 @@ using rheo_scene = scene<contact::hertz_mindlin<>, transfer::paper_model<2>, wet
 /// e_x, particles spinning with the vorticity (omega = -gammadot/2 e_z), lever d: the yield
 /// factor f_tau = 3 <(-u_t,x / |u_t|) n_y> and the viscous one f_mu = 3 <(-u_t,x / (gammadot d)) n_y>,
 /// u_t the contact slip. Midpoint quadrature over the sphere. (Without spin: 4/pi and 4/5.)
-std::pair<double, double> isotropic_spinning_factors(int n = 800) {
+/// `layer` (film_contact::layer): the law acts on the whole slip u, not on its tangential part.
+std::pair<double, double> isotropic_spinning_factors(bool layer = false, int n = 800) {
     double fy = 0, fv = 0, wsum = 0;
     for (int a = 0; a < n; ++a) {
         const double th = (a + 0.5) * std::numbers::pi / n, st = std::sin(th);
@@ -107,7 +116,7 @@ std::pair<double, double> isotropic_spinning_factors(int n = 800) {
             const double nx = st * std::cos(ph), ny = st * std::sin(ph), nz = std::cos(th);
             const double ux = -ny / 2, uy = -nx / 2;  // slip over gammadot d: translation + spin
             const double un = ux * nx + uy * ny;
-            const double tx = ux - un * nx, ty = uy - un * ny, tz = -un * nz;
+            const double tx = layer ? ux : ux - un * nx, ty = layer ? uy : uy - un * ny, tz = layer ? 0.0 : -un * nz;
             const double m = std::sqrt(tx * tx + ty * ty + tz * tz);
             if (m > 0) fy += st * (-tx / m * ny);
             fv += st * (-tx * ny);
@@ -280,7 +289,7 @@ int main(int argc, char** argv) try {
     const examples::cli args(argc, argv, help,
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
-                              "box", "restitution"},
+                              "box", "restitution", "films", "calibration-runs"},
                              {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -301,11 +310,17 @@ int main(int argc, char** argv) try {
     const bool compensate = !args.has("no-compensation");
     const std::string cell = args.text("cell", "lees-edwards");
     if (cell != "lees-edwards" && cell != "couette") args.fail("--cell expects lees-edwards or couette, got '" + cell + "'");
+    const std::string film_arg = args.text("films", "elastic");
+    if (film_arg != "elastic" && film_arg != "layer") args.fail("--films expects elastic or layer, got '" + film_arg + "'");
+    const bool films = film_arg == "layer";
+    if (films && cell != "lees-edwards") args.fail("--films layer is implemented for --cell lees-edwards only");
     if (cell == "lees-edwards") {
         shear_box::options o{tau0, mu_p, strain, rc, density, youngs, packing, args.number("regularisation", 0.0), rates,
                              check::positive("box", args.number("box", 10.0)), compensate, verbose,
                              std::uint64_t(args.integer("seed", 1)), args.has("calibrate"),
-                             args.number("restitution", 0.3) /* the scene checks (0, 1] */};
+                             args.number("restitution", 0.3) /* the scene checks (0, 1] */, films,
+                             int(args.integer("calibration-runs", 1))};
+        if (o.calibration_runs < 1) args.fail("--calibration-runs expects at least 1");
         return shear_box::run(o, t_start);
     }
 

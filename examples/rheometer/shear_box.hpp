@@ -20,11 +20,13 @@ struct options {
     std::uint64_t seed;
     bool calibrate = false;  ///< a calibration run on another packing first (below)
     double restitution = 0.3;  ///< of the normal contacts
+    bool layer = false;        ///< --films layer: wet_contact::film_contact::layer while shearing
+    int calibration_runs = 1;  ///< runs of the calibration on packing 1 (Broyden steps after the first)
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
 inline void build(box_scene& s, double L, const std::vector<grain>& grains, double tau0, double mu_p, double m,
-                  double density, double youngs, double rc, double rate, double restitution) {
+                  double density, double youngs, double rc, double rate, double restitution, bool layer = false) {
     const auto grain_mat = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "paste grain"});
     s.set_default_interaction({.restitution = restitution, .friction = 0.0});  // the liquid layer carries the shear
     auto liquids = liquid::water_cement_model();
@@ -33,7 +35,9 @@ inline void build(box_scene& s, double L, const std::vector<grain>& grains, doub
     s.set_liquids(liquids);
     s.set_absorption(grain_mat, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
     s.set_transfer_interval(std::size_t(1) << 40);  // the paste is mixed already: no transfer
-    s.set_suspension({.regularisation = m * u::seconds, .min_layer = 0.05 * rc * u::metres});
+    s.set_suspension({.regularisation = m * u::seconds,
+                      .min_layer = 0.05 * rc * u::metres,
+                      .films = layer ? wet_contact::film_contact::layer : wet_contact::film_contact::elastic});
     s.set_lees_edwards(u::xyz(0, 0, 0) * u::metres, u::xyz(L, L, L) * u::metres, rate * u::per_second);
     for (const auto& p : grains) {
         const double cap = liquid::cement_example().of_particle(p.core, 1e-5);
@@ -140,11 +144,11 @@ inline flow_curve shear(const options& o, const packing& pk, double tau0_c, doub
     const auto& grains = pk.grains;
     const double L = pk.L, dt_elastic = pk.dt_elastic, h_min = 0.05 * o.rc;
     const structure& st = pk.st;
-    const auto [f_tau, f_mu] = isotropic_spinning_factors();
+    const auto [f_tau, f_mu] = isotropic_spinning_factors(o.layer);
     // the viscous step bound of this packing (main.cpp: Gershgorin over the contacts at rest)
     const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
     box_scene s;
-    build(s, L, grains, tau0_c, mu_c, m_reg, o.density, o.youngs, o.rc, o.rates.front(), o.restitution);
+    build(s, L, grains, tau0_c, mu_c, m_reg, o.density, o.youngs, o.rc, o.rates.front(), o.restitution, o.layer);
     s.set_time_step(std::min(0.5 * dt_elastic, dt_viscous) * u::seconds, time_step_check::allow_unstable);
     const double dt = s.time_step();
     std::cerr << "shearing: contact tau0 " << tau0_c << " Pa, mu_p " << mu_c << " Pa s, m " << m_reg << " s, dt " << dt
@@ -248,15 +252,29 @@ inline flow_curve shear(const options& o, const packing& pk, double tau0_c, doub
     return fc;
 }
 
-/// The a-priori compensation (main.cpp), or with --calibrate a calibration run first: the
-/// material on packing 1 (seed + 1000), its contacts compensated a priori, gives tau0_1 =
-/// a tau0_c1 and mu_1 = b mu_c1; the measured run on packing 2 (the seed) then gives its contacts
-/// tau0_c = tau0 / a and mu_c = mu_p / b. That
-/// assumes the material's parameters scale with the contacts' ones (a Bingham line in, a
-/// Bingham line out) and that the factors carry over to another packing: the second run
-/// tests both.
+inline std::vector<double> column_of(const std::vector<std::vector<double>>& rows, std::size_t c) {
+    std::vector<double> v;
+    for (const auto& r : rows) v.push_back(r[c]);
+    return v;
+}
+
+/// The relative contact parameters of the last but one calibration run.
+inline Eigen::Vector2d iterates_x_previous(const std::vector<std::vector<double>>& it, double tau0_c1, double mu_c1) {
+    const auto& p = it[it.size() - 2];
+    return {p[0] / tau0_c1, p[1] / mu_c1};
+}
+
+/// The a-priori compensation (main.cpp), or with --calibrate a calibration on another packing
+/// first. Calibration run 1 on packing 1 (seed + 1000) has its contacts compensated a priori
+/// and gives the material's (tau0_1, mu_1). With one run (--calibration-runs 1) the measured
+/// run on packing 2 (the seed) gets tau0_c = tau0 / a, mu_c = mu_p / b with a = tau0_1 / tau0_c1,
+/// b = mu_1 / mu_c1: that assumes the material's parameters scale with the contacts' ones. More
+/// runs drop that assumption: Broyden's method on the map (tau0_c, mu_c) -> fitted (tau0, mu_p)
+/// of packing 1, in relative variables, starting from that proportional Jacobian, each run a
+/// secant update towards the wanted pair. The measured run on packing 2 then tests whether the
+/// calibrated contacts carry over to another packing.
 inline int run(const options& o, std::chrono::steady_clock::time_point t_start) {
-    const auto [f_tau, f_mu] = isotropic_spinning_factors();
+    const auto [f_tau, f_mu] = isotropic_spinning_factors(o.layer);
     const double slowest = *std::min_element(o.rates.begin(), o.rates.end());
     // Papanastasiou m: the yield term reaches 1 - e^-5 of tau0 at the slowest contacts, about
     // half the imposed rate times d/h (the whole box shears at the imposed rate)
@@ -268,27 +286,56 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
     double a = 1, b = 1;
     flow_curve cal;
     double cal_tau0_c = 0, cal_mu_c = 0;
+    std::vector<std::vector<double>> iterates;  // contact tau0, mu_p; fitted tau0, mu_p
+    double next_tau0_c = 0, next_mu_c = 0;
     if (o.calibrate) {
-        std::cerr << "calibration run (seed " << o.seed + 1000 << ")\n";
+        std::cerr << "calibration (seed " << o.seed + 1000 << ")\n";
         const packing p1 = make_packing(o, o.seed + 1000);
         const auto c1 = a_priori(p1);
         cal_tau0_c = c1[0];
         cal_mu_c = c1[1];
-        cal = shear(o, p1, cal_tau0_c, cal_mu_c, regularisation(p1));
-        a = cal.tau0 / cal_tau0_c;
-        b = cal.mu / cal_mu_c;
-        if (!(a > 0) || !(b > 0))
-            throw std::runtime_error("calibration: the first run's fit (yield stress " + std::to_string(cal.tau0) +
-                                     " Pa, plastic viscosity " + std::to_string(cal.mu) + " Pa s) is not a Bingham line");
-        std::cerr << "calibration factors: yield " << a << ", viscosity " << b << "\n";
+        const double m1 = regularisation(p1);
+        // relative variables: contacts x = (tau0_c / tau0_c1, mu_c / mu_c1), material
+        // y = (tau0_fit / tau0, mu_fit / mu_p); the wanted y is (1, 1)
+        Eigen::Vector2d x(1.0, 1.0), y;
+        Eigen::Matrix2d J;
+        for (int run = 0; run < o.calibration_runs; ++run) {
+            const double tc = x[0] * cal_tau0_c, mc = x[1] * cal_mu_c;
+            cal = shear(o, p1, tc, mc, m1);
+            if (!(cal.tau0 > 0) || !(cal.mu > 0))
+                throw std::runtime_error("calibration run " + std::to_string(run + 1) + ": the fit (yield stress " +
+                                         std::to_string(cal.tau0) + " Pa, plastic viscosity " + std::to_string(cal.mu) +
+                                         " Pa s) is not a Bingham line");
+            const Eigen::Vector2d y_new(cal.tau0 / o.tau0, cal.mu / o.mu_p);
+            iterates.push_back({tc, mc, cal.tau0, cal.mu});
+            if (run == 0) {
+                J = Eigen::Vector2d(y_new[0] / x[0], y_new[1] / x[1]).asDiagonal();  // proportional
+                a = cal.tau0 / tc;
+                b = cal.mu / mc;
+            } else {
+                const Eigen::Vector2d dx = x - iterates_x_previous(iterates, cal_tau0_c, cal_mu_c);
+                J += (y_new - y - J * dx) * dx.transpose() / dx.squaredNorm();  // Broyden's update
+            }
+            y = y_new;
+            std::cerr << "calibration run " << run + 1 << ": contacts " << tc << " Pa, " << mc << " Pa s -> material "
+                      << cal.tau0 << " Pa, " << cal.mu << " Pa s\n";
+            // the next contacts: J dx = (1, 1) - y, the step halved while it leaves x > 0
+            Eigen::Vector2d dx = J.fullPivLu().solve(Eigen::Vector2d(1.0, 1.0) - y);
+            if (!dx.allFinite()) throw std::runtime_error("calibration: singular Jacobian after run " + std::to_string(run + 1));
+            while (!((x + dx).minCoeff() > 0.05 * x.minCoeff())) dx *= 0.5;
+            x += dx;
+        }
+        next_tau0_c = x[0] * cal_tau0_c;
+        next_mu_c = x[1] * cal_mu_c;
+        std::cerr << "calibrated contacts: yield stress " << next_tau0_c << " Pa, plastic viscosity " << next_mu_c << " Pa s\n";
     }
     const packing pk = make_packing(o, o.seed);
     const structure& st = pk.st;
     const double L = pk.L;
     const auto c = a_priori(pk);
     const double F_tau = c[2], F_mu = c[3];
-    const double tau0_c = o.calibrate ? o.tau0 / a : c[0];
-    const double mu_c = o.calibrate ? o.mu_p / b : c[1];
+    const double tau0_c = o.calibrate ? next_tau0_c : c[0];
+    const double mu_c = o.calibrate ? next_mu_c : c[1];
     const double m_reg = regularisation(pk);
     const flow_curve fc = shear(o, pk, tau0_c, mu_c, m_reg);
     const auto& point_rate = fc.rate;
@@ -317,6 +364,11 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         .add("calibration_yield_stress", cal.tau0)
         .add("calibration_plastic_viscosity", cal.mu)
         .add("calibration_shear_stress", cal.tau)
+        .add("calibration_runs", o.calibrate ? o.calibration_runs : 0)
+        .add("calibration_contact_yield_stress", column_of(iterates, 0))
+        .add("calibration_contact_plastic_viscosity", column_of(iterates, 1))
+        .add("calibration_fit_yield_stress", column_of(iterates, 2))
+        .add("calibration_fit_plastic_viscosity", column_of(iterates, 3))
         .add("particles", fc.particles)
         .add("steps", steps)
         .add("dt", dt)

@@ -318,6 +318,17 @@ WETDEM_ALWAYS_INLINE shear_response<T> shear_force(const R& law, const vec3<T>& 
     return {T(-1) * c * vt, g, eta * g, c};
 }
 
+/// Eq. (4) on the whole relative velocity (film_contact::layer): the layer is sheared and
+/// squeezed, gammadot = |v_rel| / h, force = -c v_rel with c = A eta_s(gammadot) / h, so that
+/// |force| = A tau(|v_rel| / h), opposing the relative motion of the contact points.
+template <rheology R, std::floating_point T>
+WETDEM_ALWAYS_INLINE shear_response<T> layer_force(const R& law, const vec3<T>& v_rel, T r, T h, T phi, T k) noexcept {
+    const T g = std::sqrt(norm2(v_rel)) / h;
+    const T eta = law.secant_viscosity(g);
+    const T c = rumpf_area(r, phi, k) * eta / h;
+    return {T(-1) * c * v_rel, g, eta * g, c};
+}
+
 // ---- stability -----------------------------------------------------------------------------------
 
 /// Tangential effective mass with rotation: a tangential impulse J on a sphere of mass m and

@@ -10,8 +10,10 @@
 //   moist-dry, moist-moist          friction + liquid bridge
 //   liquid particle with anything   the dry law only (it is transferring its liquid)
 //   suspension-suspension           with wet_contact::bridges_and_suspension: the dry law plus
-//                                   the Bingham shear force of eq. (4) while the outer spheres
-//                                   (core + film) overlap; otherwise the dry law only
+//                                   the Bingham force of eq. (4) while the outer spheres
+//                                   (core + film) overlap; otherwise the dry law only. With
+//                                   film_contact::layer the dry law sees the cores only
+//                                   (suspension_parameters::films)
 //   suspension with anything else   the dry law only
 #pragma once
 
@@ -47,12 +49,22 @@ struct parameters {
     double min_gap_ratio = 0.01;
 };
 
+/// How two suspension particles meet (Figure 6: core-core and film-film contacts).
+///   elastic   the dry law acts on the outer spheres (core + film), so a film-film contact is
+///             elastic in the normal direction; eq. (4) acts on the tangential slip only
+///   layer     the dry law acts on the cores only (the core-core contact); while the films
+///             overlap, eq. (4) acts on the whole relative velocity of the contact points, the
+///             layer's shear and its squeeze (gammadot = |v_rel| / h), and is the only force of
+///             a film-film contact: the liquid layer has no elastic modulus
+enum class film_contact { elastic, layer };
+
 /// The suspension contacts' numerical parameters (the rheology comes from the liquid types).
 struct suspension_parameters {
     units::time regularisation{1.0 * units::seconds};  ///< Papanastasiou m (contact/bingham.hpp)
     units::length min_layer{1e-5 * units::metres};     ///< h_min: the layer between cores never thinner
     /// Most suspension contacts on one particle, for the time-step bound.
     double max_contacts = 12;
+    film_contact films = film_contact::elastic;
 };
 
 struct none {

@@ -221,6 +221,9 @@ public:
         suspension_h_min_ = check::positive("min_layer", units::si_value(p.min_layer));
         if (!(p.max_contacts >= 1)) throw invalid_parameter("max_contacts", p.max_contacts, "[1, inf)");
         suspension_contacts_ = p.max_contacts;
+        if (p.films != wet_contact::film_contact::elastic && p.films != wet_contact::film_contact::layer)
+            throw invalid_parameter("films (film_contact)", double(int(p.films)), "elastic (0) or layer (1)");
+        core_contacts_ = p.films == wet_contact::film_contact::layer;
         prepared_ = false;
     }
     /// Suspension contacts (Bingham) at the last force evaluation.
@@ -1950,7 +1953,8 @@ private:
     /// shear force F = -c v_t, |F| = 4 pi r^2 tau(|v_t| / h) / (phi k) (contact/bingham.hpp), with
     /// r = 2 r_i r_j / (r_i + r_j), h the liquid layer between the cores (films minus overlap,
     /// at least h_min), k the mean coordination of the two (outer-sphere contacts, last step) and
-    /// phi the pair's solid fraction (core volumes over outer volumes). Tangential only.
+    /// phi the pair's solid fraction (core volumes over outer volumes). Tangential only, or with
+    /// film_contact::layer on the whole relative velocity (the dry law then sees the cores).
     bool suspension_pair(std::size_t i, std::size_t j, [[maybe_unused]] std::size_t entry, partner_share& to_j) requires suspensions {
         const auto* x = store_.template data<field::position>();
         const auto* v = store_.template data<field::velocity>();
@@ -1976,10 +1980,10 @@ private:
         const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
         const double k = std::max(1.0, 0.5 * double(coordination_[i] + coordination_[j]));
         const auto& law = bingham_table_[std::size_t(type[i]) * wet_.types().size() + type[j]];
-        const auto res = contact::suspension::shear_force(law, nrm, vrel, contact::suspension::rumpf_radius(ri, rj),
-                                                          contact::suspension::layer_thickness(
-                                                              (ri - ci) + (rj - cj), overlap, suspension_h_min_),
-                                                          phi, k);
+        const double rr = contact::suspension::rumpf_radius(ri, rj);
+        const double h = contact::suspension::layer_thickness((ri - ci) + (rj - cj), overlap, suspension_h_min_);
+        const auto res = core_contacts_ ? contact::suspension::layer_force(law, vrel, rr, h, phi, k)
+                                        : contact::suspension::shear_force(law, nrm, vrel, rr, h, phi, k);
         f[i] += res.force.template cast<real>();
         to_j.f = -res.force.template cast<real>();
         if constexpr (periodic) add_virial(virial_threads_[std::size_t(thread_id())].value, -d, res.force);
@@ -2058,6 +2062,8 @@ private:
     std::vector<std::uint32_t> coordination_, next_coordination_;
     std::size_t suspension_pairs_ = 0;
     double suspension_m_ = 1.0, suspension_h_min_ = 1e-5, suspension_contacts_ = 12;
+    /// film_contact::layer: the dry law of two suspension particles acts on their cores.
+    bool core_contacts_ = false;
     /// Bridges per particle (this pass and the last).
     std::vector<std::uint32_t> bridge_count_, next_count_;
     /// Liquid each particle has lent to its bridges (m^3; recounted from the lists at each build).
@@ -2437,7 +2443,7 @@ private:
         }
         if (!use_threads(n)) {
             if (batches_.empty()) batches_.emplace_back(std::make_unique<batch_type>());
-            pair_rows(0, n, n, *batches_[0], nullptr);
+            rows(0, n, n, *batches_[0], nullptr);
             if constexpr (periodic) collect_virial(false);
             wall_sums_.assign(nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
             wall_pass(0, n, t, *batches_[0], wall_sums_.data());
@@ -2458,7 +2464,7 @@ private:
             used = int(k);
             const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
             cross_[id].value.clear();
-            pair_rows(lo, hi, hi, *batches_[id], &cross_[id].value);
+            rows(lo, hi, hi, *batches_[id], &cross_[id].value);
             WETDEM_OMP(barrier)
             for (std::size_t u = 0; u < k; ++u)
                 for (const auto& c : cross_[u].value)
@@ -2505,13 +2511,33 @@ private:
         }
     }
 
+    /// The pair rows, with the cores as the dry law's spheres of suspension pairs where the
+    /// films are layers (film_contact::layer); a scene without suspensions compiles one kind.
+    void rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
+        if constexpr (suspensions)
+            if (core_contacts_) return pair_rows<true>(i0, i1, own, b, cross);
+        pair_rows<false>(i0, i1, own, b, cross);
+    }
+    /// True where i and j are both suspension particles (their dry law sees the cores).
+    bool suspension_pair_of(const std::uint8_t* st, std::size_t i, std::size_t j) const noexcept {
+        constexpr auto susp = std::uint8_t(liquid::state::suspension);
+        return st[i] == susp && st[j] == susp;
+    }
+
     /// Rows [i0, i1): gathers touching pairs into the batch, evaluates full batches, scatters.
     /// The compaction is branch-free (every entry writes its lane, the count advances only when
     /// it touches: the touching test is unpredictable); the rest of a lane is gathered once the
     /// batch is full, for touching pairs only. Partners at or beyond `own` go to `cross`.
+    template <bool Cores>
     void pair_rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
+        [[maybe_unused]] const real* core = nullptr;
+        [[maybe_unused]] const std::uint8_t* st = nullptr;
+        if constexpr (Cores) {
+            core = store_.template data<field::core_radius>();
+            st = store_.template data<field::moisture_state>();
+        }
         const std::uint32_t* row = pairs_.topo.row.data();
         const std::uint32_t* partner = pairs_.topo.partner.data();
         const float* gap = pairs_.gap.data();
@@ -2530,7 +2556,10 @@ private:
                 const std::uint32_t j = partner[k];
                 vec3<real> d = xi - x[j];
                 if constexpr (periodic) d -= image_shift_[img[k]];
-                const real d2 = d.squaredNorm(), rs = ri + r[j];
+                real rs = ri + r[j];
+                if constexpr (Cores)
+                    if (suspension_pair_of(st, i, j)) rs = core[i] + core[j];
+                const real d2 = d.squaredNorm();
                 const bool touching = d2 < rs * rs;
                 b.i[n] = std::uint32_t(i);
                 b.j[n] = j;
@@ -2545,18 +2574,20 @@ private:
                 n += touching;
                 if (n == batch_type::size) {
                     b.n = n;
-                    complete_lanes(b, uniform);
+                    complete_lanes<Cores>(b, uniform);
                     flush(b, uniform, own, cross);
                     n = 0;
                 }
             }
         }
         b.n = n;
-        complete_lanes(b, uniform);
+        complete_lanes<Cores>(b, uniform);
         flush(b, uniform, own, cross);
     }
 
-    /// The per-particle data, history and coefficients of every lane of the batch.
+    /// The per-particle data, history and coefficients of every lane of the batch (Cores: the
+    /// core radii for a suspension pair).
+    template <bool Cores>
     void complete_lanes(batch_type& b, bool uniform) {
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
@@ -2567,6 +2598,14 @@ private:
             const std::uint32_t i = b.i[q], j = b.j[q], k = b.k[q];
             b.ri[q] = r[i];
             b.rj[q] = r[j];
+            if constexpr (Cores) {
+                const auto* st = store_.template data<field::moisture_state>();
+                if (suspension_pair_of(st, i, j)) {
+                    const auto* core = store_.template data<field::core_radius>();
+                    b.ri[q] = core[i];
+                    b.rj[q] = core[j];
+                }
+            }
             b.imi[q] = im[i];
             b.imj[q] = im[j];
             vec3<real> dv = v[i] - v[j];
