@@ -73,6 +73,9 @@ const char* help = R"(usage: rheometer [options]          (SI units)
                           and b = mu_1 / mu_c, and the measured run's contacts get tau0 / a, mu_p / b
   --calibration-runs K    box only: K calibration runs on packing 1 (default 1); after the first,
                           Broyden steps on the map from the contacts' (tau0, mu_p) to the fitted ones
+  --contact-yield-stress T0c, --contact-plastic-viscosity MUc
+                          box only: the contacts' parameters themselves (Pa, Pa s), e.g. from an
+                          earlier --calibrate run; the fit is still compared with the wanted ones
   --films elastic|layer   box only: how two suspension particles meet (wet_contact::film_contact):
                           elastic (default) the dry law on the outer spheres and eq. (4) on the
                           slip; layer the dry law on the cores and eq. (4) on the whole relative
@@ -95,7 +98,7 @@ F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
 particle_steps_per_second; the box adds box (edge, m), calibrated, calibration_yield_factor and
 calibration_viscosity_factor (a, b), calibration_yield_stress, calibration_plastic_viscosity and
 calibration_shear_stress (the last calibration run's fit and points; NaN and [] without one),
-calibration_runs, and per calibration run calibration_contact_yield_stress,
+contacts_given, calibration_runs, and per calibration run calibration_contact_yield_stress,
 calibration_contact_plastic_viscosity, calibration_fit_yield_stress, calibration_fit_plastic_viscosity.
 )";
 using namespace wetdem;
@@ -289,7 +292,8 @@ int main(int argc, char** argv) try {
     const examples::cli args(argc, argv, help,
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
-                              "box", "restitution", "films", "calibration-runs"},
+                              "box", "restitution", "films", "calibration-runs",
+                              "contact-yield-stress", "contact-plastic-viscosity"},
                              {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -321,6 +325,13 @@ int main(int argc, char** argv) try {
                              args.number("restitution", 0.3) /* the scene checks (0, 1] */, films,
                              int(args.integer("calibration-runs", 1))};
         if (o.calibration_runs < 1) args.fail("--calibration-runs expects at least 1");
+        if (args.has("contact-yield-stress") != args.has("contact-plastic-viscosity"))
+            args.fail("--contact-yield-stress and --contact-plastic-viscosity go together");
+        if (args.has("contact-yield-stress")) {
+            if (o.calibrate) args.fail("--contact-yield-stress gives the contacts: no --calibrate with it");
+            o.contact_tau0 = check::positive("contact-yield-stress", args.number("contact-yield-stress", 0.0));
+            o.contact_mu = check::positive("contact-plastic-viscosity", args.number("contact-plastic-viscosity", 0.0));
+        }
         return shear_box::run(o, t_start);
     }
 

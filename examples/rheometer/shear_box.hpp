@@ -22,6 +22,9 @@ struct options {
     double restitution = 0.3;  ///< of the normal contacts
     bool layer = false;        ///< --films layer: wet_contact::film_contact::layer while shearing
     int calibration_runs = 1;  ///< runs of the calibration on packing 1 (Broyden steps after the first)
+    /// --contact-yield-stress, --contact-plastic-viscosity: the contacts' parameters given (from
+    /// an earlier calibration); 0: not given
+    double contact_tau0 = 0, contact_mu = 0;
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
@@ -334,8 +337,9 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
     const double L = pk.L;
     const auto c = a_priori(pk);
     const double F_tau = c[2], F_mu = c[3];
-    const double tau0_c = o.calibrate ? next_tau0_c : c[0];
-    const double mu_c = o.calibrate ? next_mu_c : c[1];
+    const bool given = o.contact_tau0 > 0 || o.contact_mu > 0;
+    const double tau0_c = given ? o.contact_tau0 : o.calibrate ? next_tau0_c : c[0];
+    const double mu_c = given ? o.contact_mu : o.calibrate ? next_mu_c : c[1];
     const double m_reg = regularisation(pk);
     const flow_curve fc = shear(o, pk, tau0_c, mu_c, m_reg);
     const auto& point_rate = fc.rate;
@@ -356,9 +360,10 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         .add("rate_of_point", point_rate)
         .add("unyielded_rates", std::vector<double>{})
         .add("creeping_rates", creeping);
-    add_bingham(out, {tau_fit, mu_fit, o.tau0, o.mu_p, o.compensate, tau0_c, mu_c, F_tau, F_mu, f_tau, f_mu, st, m_reg});
+    add_bingham(out, {tau_fit, mu_fit, o.tau0, o.mu_p, o.compensate && !given, tau0_c, mu_c, F_tau, F_mu, f_tau, f_mu, st, m_reg});
     out.add("box", L)
         .add("calibrated", o.calibrate)
+        .add("contacts_given", given)
         .add("calibration_yield_factor", a)
         .add("calibration_viscosity_factor", b)
         .add("calibration_yield_stress", cal.tau0)

@@ -40,6 +40,11 @@ if len(out["shear_stress"]) == 2 and not out["shear_stress"][1] > out["shear_str
 bad = subprocess.run([exe, "--cell", "plate"], capture_output=True, text=True)
 if bad.returncode == 0 or "--cell" not in bad.stderr:
     failures.append(f"--cell plate not refused by name: {bad.stderr.strip()}")
+for flags, name in ((["--films", "gel"], "--films"), (["--contact-yield-stress", "50"], "--contact-plastic-viscosity"),
+                    (["--calibration-runs", "0"], "--calibration-runs")):
+    bad = subprocess.run([exe] + flags, capture_output=True, text=True)
+    if bad.returncode == 0 or name not in bad.stderr:
+        failures.append(f"{' '.join(flags)} not refused by name: {bad.stderr.strip()}")
 
 if failures:
     print("\n".join(failures))

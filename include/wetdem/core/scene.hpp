@@ -1580,60 +1580,66 @@ private:
             }
             for (auto p : pairs_of) suspension_pairs_ += p;
         }
-        auto& freed = freed_walls_;
-        freed.clear();
+        freed_walls_.clear();
         auto walls = [&](auto& list, std::uint8_t kind) {
             for (std::size_t wi = 0; wi < list.size(); ++wi) {
                 auto& w = list[wi];
                 const auto pose = w.shape.template pose<real>();
-                Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
                 const Eigen::Vector3d c = w.motion.centre(time_);
-                for (std::size_t q = 0; q < w.list.particle.size(); ++q) {
-                    const std::size_t i = w.list.particle[q];
-                    auto& b = w.list.bridged[q];
-                    auto& bv = w.list.bridge_volume[q];
-                    auto rupture = [&] {
-                        if (!b) return;
-                        if (bv > 0) freed.push_back({std::uint32_t(i), bv});
-                        b = 0;
-                        bv = 0;
-                    };
-                    if constexpr (suspensions)
-                        if (st[i] == std::uint8_t(liquid::state::suspension)) {
+                // each particle is once in a wall's list: the threads' chunks of it touch
+                // disjoint particles; their sums and lists are joined in list order
+                over_wall_chunks(w.list.particle.size(), use_threads(w.list.particle.size()), [&](wall_slot& slot, std::size_t q0, std::size_t q1) {
+                    Eigen::Vector3d& fw = slot.fw;
+                    Eigen::Vector3d& tw = slot.tw;
+                    auto& freed = slot.freed;
+                    for (std::size_t q = q0; q < q1; ++q) {
+                        const std::size_t i = w.list.particle[q];
+                        auto& b = w.list.bridged[q];
+                        auto& bv = w.list.bridge_volume[q];
+                        auto rupture = [&] {
+                            if (!b) return;
+                            if (bv > 0) freed.push_back({std::uint32_t(i), bv});
+                            b = 0;
+                            bv = 0;
+                        };
+                        if constexpr (suspensions)
+                            if (st[i] == std::uint8_t(liquid::state::suspension)) {
+                                rupture();
+                                if (!w.liquid_slip) suspension_wall(w, pose, i, c, fw, tw);
+                                continue;
+                            }
+                        if (!(L[i] > 0) || !rules.can_bridge(i)) {
                             rupture();
-                            if (!w.liquid_slip) suspension_wall(w, pose, i, c, fw, tw);
                             continue;
                         }
-                    if (!(L[i] > 0) || !rules.can_bridge(i)) {
-                        rupture();
-                        continue;
+                        const double gap = double(pose.distance(x[i])) - double(r[i]);
+                        const bool forming = gap <= 0 && !b;
+                        if (forming) b = 1;
+                        if (!b) continue;
+                        const double v = forming ? rules.lend(i) : bv;
+                        if (forming && !(v > 0)) {  // no liquid left to lend: no bridge
+                            b = 0;
+                            continue;
+                        }
+                        if (!(gap < bridge_.law.rupture_distance_wall(double(r[i]), v))) {
+                            rupture();
+                            continue;
+                        }
+                        if (forming) slot.forming.push_back({kind, std::uint32_t(wi), std::uint32_t(q), std::uint32_t(i)});
+                        const double F = rules.gamma(i) * bridge_.law.force_wall(double(r[i]), gap, v);
+                        const vec3<real> nrm = pose.normal(x[i]);
+                        const vec3<real> fi = real(-F) * nrm;  // towards the wall
+                        f[i] += fi;
+                        const Eigen::Vector3d on_wall = -fi.template cast<double>().eigen();
+                        fw += on_wall;
+                        const Eigen::Vector3d at = x[i].template cast<double>().eigen() - (double(r[i]) + gap) * nrm.template cast<double>().eigen();
+                        tw += (at - c).cross(on_wall);
+                        ++next_count_[i];
                     }
-                    const double gap = double(pose.distance(x[i])) - double(r[i]);
-                    const bool forming = gap <= 0 && !b;
-                    if (forming) b = 1;
-                    if (!b) continue;
-                    const double v = forming ? rules.lend(i) : bv;
-                    if (forming && !(v > 0)) {  // no liquid left to lend: no bridge
-                        b = 0;
-                        continue;
-                    }
-                    if (!(gap < bridge_.law.rupture_distance_wall(double(r[i]), v))) {
-                        rupture();
-                        continue;
-                    }
-                    if (forming) wall_forming_.push_back({kind, std::uint32_t(wi), std::uint32_t(q), std::uint32_t(i)});
-                    const double F = rules.gamma(i) * bridge_.law.force_wall(double(r[i]), gap, v);
-                    const vec3<real> nrm = pose.normal(x[i]);
-                    const vec3<real> fi = real(-F) * nrm;  // towards the wall
-                    f[i] += fi;
-                    const Eigen::Vector3d on_wall = -fi.template cast<double>().eigen();
-                    fw += on_wall;
-                    const Eigen::Vector3d at = x[i].template cast<double>().eigen() - (double(r[i]) + gap) * nrm.template cast<double>().eigen();
-                    tw += (at - c).cross(on_wall);
-                    ++next_count_[i];
-                }
-                w.force += fw;
-                w.torque += tw;
+                });
+                const wall_sums joined = join_wall_slots();
+                w.force += joined.fw;
+                w.torque += joined.tw;
             }
         };
         walls(planes_, 0);
@@ -1873,67 +1879,73 @@ private:
         if (meshes_.empty()) return;
         const auto* id = store_.template data<field::id>();
         [[maybe_unused]] const auto* st = store_.template data<field::moisture_state>();
-        std::array<geometry::mesh_contact, geometry::mesh_contact_capacity> found;
-        auto& freed = freed_walls_;
         for (std::size_t wi = 0; wi < meshes_.size(); ++wi) {
             auto& w = meshes_[wi];
             const auto pose = w.pose(time_);
             const auto vel = w.velocity(time_);
-            Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
-            w.bridged_next.clear();
-            std::size_t visited = 0;  // of the old bridges (any not visited vanished: recount)
-            for (std::size_t ci = 0; ci < w.candidates.size(); ++ci) {
-                const std::uint32_t i = w.candidates[ci];
-                const auto at = std::lower_bound(w.bridged.begin(), w.bridged.end(), id[i]);
-                const bool was = at != w.bridged.end() && *at == id[i];
-                const double held = was ? w.bridge_volume[std::size_t(at - w.bridged.begin())] : 0.0;
-                visited += was;
-                auto rupture = [&] {
-                    if (was && held > 0) freed.push_back({i, held});
-                };
-                if constexpr (suspensions)
-                    if (st[i] == std::uint8_t(liquid::state::suspension)) {
+            // a particle is once among a mesh's candidates: chunks per thread, joined in order
+            over_wall_chunks(w.candidates.size(), use_threads(w.candidates.size()), [&](wall_slot& slot, std::size_t c0, std::size_t c1) {
+                std::array<geometry::mesh_contact, geometry::mesh_contact_capacity> found;
+                Eigen::Vector3d& fw = slot.fw;
+                Eigen::Vector3d& tw = slot.tw;
+                auto& freed = slot.freed;
+                std::size_t& visited = slot.visited;  // of the old bridges (any not visited vanished: recount)
+                for (std::size_t ci = c0; ci < c1; ++ci) {
+                    const std::uint32_t i = w.candidates[ci];
+                    const auto at = std::lower_bound(w.bridged.begin(), w.bridged.end(), id[i]);
+                    const bool was = at != w.bridged.end() && *at == id[i];
+                    const double held = was ? w.bridge_volume[std::size_t(at - w.bridged.begin())] : 0.0;
+                    visited += was;
+                    auto rupture = [&] {
+                        if (was && held > 0) freed.push_back({i, held});
+                    };
+                    if constexpr (suspensions)
+                        if (st[i] == std::uint8_t(liquid::state::suspension)) {
+                            rupture();
+                            // eq. (4) against the nearest feature the outer sphere overlaps (one
+                            // layer per (particle, mesh), as for the bridges)
+                            const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
+                            const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, double(r[i]), found), found.size());
+                            if (nc == 0) continue;
+                            std::size_t best = 0;
+                            for (std::size_t c = 1; c < nc; ++c)
+                                if (found[c].distance < found[best].distance) best = c;
+                            const Eigen::Vector3d cp = found[best].point.eigen();
+                            suspension_surface(i, vec3<double>(found[best].normal.eigen()), found[best].distance,
+                                               vec3<double>((vel.v + vel.w.cross(cp - vel.p)).eval()), vec3<double>(cp), vel.p, fw, tw);
+                            continue;
+                        }
+                    if (!(L[i] > 0) || !rules.can_bridge(i)) {
                         rupture();
-                        // eq. (4) against the nearest feature the outer sphere overlaps (one
-                        // layer per (particle, mesh), as for the bridges)
-                        const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
-                        const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, double(r[i]), found), found.size());
-                        if (nc == 0) continue;
-                        std::size_t best = 0;
-                        for (std::size_t c = 1; c < nc; ++c)
-                            if (found[c].distance < found[best].distance) best = c;
-                        const Eigen::Vector3d cp = found[best].point.eigen();
-                        suspension_surface(i, vec3<double>(found[best].normal.eigen()), found[best].distance,
-                                           vec3<double>((vel.v + vel.w.cross(cp - vel.p)).eval()), vec3<double>(cp), vel.p, fw, tw);
                         continue;
                     }
-                if (!(L[i] > 0) || !rules.can_bridge(i)) {
-                    rupture();
-                    continue;
+                    const double ri = double(r[i]), v = was ? held : rules.lend(i);
+                    const double rupture_gap = bridge_.law.rupture_distance_wall(ri, v);
+                    const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
+                    const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, ri + rupture_gap, found), found.size());
+                    std::size_t best = 0;
+                    for (std::size_t c = 1; c < nc; ++c)
+                        if (found[c].distance < found[best].distance) best = c;
+                    const double gap = nc > 0 ? found[best].distance - ri : std::numeric_limits<double>::infinity();
+                    if (!(gap <= 0) && !was) continue;  // forms only at contact
+                    if (!was && !(v > 0)) continue;      // no liquid left to lend
+                    if (!(gap < rupture_gap)) {          // ruptured
+                        rupture();
+                        continue;
+                    }
+                    slot.next.push_back({id[i], was ? held : -1.0, i});  // -1: forming, its liquid to take
+                    const double F = rules.gamma(i) * bridge_.law.force_wall(ri, gap, v);
+                    const Eigen::Vector3d fi = -F * found[best].normal.eigen();  // towards the wall
+                    f[i] += vec3<real>(fi.cast<real>().eval());
+                    fw -= fi;
+                    tw += (found[best].point.eigen() - vel.p).cross(-fi);
+                    ++next_count_[i];
                 }
-                const double ri = double(r[i]), v = was ? held : rules.lend(i);
-                const double rupture_gap = bridge_.law.rupture_distance_wall(ri, v);
-                const Eigen::Vector3d xi = x[i].template cast<double>().eigen();
-                const std::size_t nc = std::min(w.mesh.contacts(pose, w.triangles_of(ci), xi, ri + rupture_gap, found), found.size());
-                std::size_t best = 0;
-                for (std::size_t c = 1; c < nc; ++c)
-                    if (found[c].distance < found[best].distance) best = c;
-                const double gap = nc > 0 ? found[best].distance - ri : std::numeric_limits<double>::infinity();
-                if (!(gap <= 0) && !was) continue;  // forms only at contact
-                if (!was && !(v > 0)) continue;      // no liquid left to lend
-                if (!(gap < rupture_gap)) {          // ruptured
-                    rupture();
-                    continue;
-                }
-                w.bridged_next.push_back({id[i], was ? held : -1.0, i});  // -1: forming, its liquid to take
-                const double F = rules.gamma(i) * bridge_.law.force_wall(ri, gap, v);
-                const Eigen::Vector3d fi = -F * found[best].normal.eigen();  // towards the wall
-                f[i] += vec3<real>(fi.cast<real>().eval());
-                fw -= fi;
-                tw += (found[best].point.eigen() - vel.p).cross(-fi);
-                ++next_count_[i];
-            }
-            if (visited < w.bridged.size()) recount_held_ = true;
+            });
+            w.bridged_next.clear();
+            const wall_sums joined = join_wall_slots(&w.bridged_next);
+            const Eigen::Vector3d fw = joined.fw, tw = joined.tw;
+            if (joined.visited < w.bridged.size()) recount_held_ = true;
             std::sort(w.bridged_next.begin(), w.bridged_next.end(), [](const mesh_bridge& a, const mesh_bridge& b) { return a.id < b.id; });
             w.bridged.resize(w.bridged_next.size());
             w.bridge_volume.resize(w.bridged_next.size());
@@ -2726,6 +2738,55 @@ private:
         double volume;
         std::uint32_t particle;
     };
+    /// A thread's part of one wall's bridges: sums, ruptured and formed bridges, the kept mesh
+    /// bridges, the old mesh bridges visited.
+    struct wall_slot {
+        Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
+        std::vector<std::pair<std::uint32_t, double>> freed;
+        std::vector<wall_forming> forming;
+        std::vector<mesh_bridge> next;
+        std::size_t visited = 0;
+    };
+    std::vector<thread_slot<wall_slot>> wall_slots_;
+    /// body(slot, q0, q1) over [0, n): one contiguous chunk per thread, in thread order, or all
+    /// of it in slot 0 (the slots are emptied first).
+    template <class Body>
+    void over_wall_chunks(std::size_t n, bool threaded, Body&& body) {
+        const std::size_t nt = threaded ? std::size_t(max_threads()) : 1;
+        if (wall_slots_.size() < nt) wall_slots_.resize(nt);
+        for (auto& t : wall_slots_) {
+            t.value.fw.setZero();
+            t.value.tw.setZero();
+            t.value.freed.clear();
+            t.value.forming.clear();
+            t.value.next.clear();
+            t.value.visited = 0;
+        }
+        if (!threaded) return body(wall_slots_[0].value, std::size_t(0), n);
+        WETDEM_OMP(parallel)
+        {
+            const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
+            body(wall_slots_[id].value, n * id / k, n * (id + 1) / k);
+        }
+    }
+    /// The slots joined in thread order (= list order): the freed and formed bridges appended to
+    /// the pass's lists, the kept mesh bridges to `next`; returns the sums.
+    struct wall_sums {
+        Eigen::Vector3d fw = Eigen::Vector3d::Zero(), tw = Eigen::Vector3d::Zero();
+        std::size_t visited = 0;
+    };
+    wall_sums join_wall_slots(std::vector<mesh_bridge>* next = nullptr) {
+        wall_sums all;
+        for (auto& t : wall_slots_) {
+            all.fw += t.value.fw;
+            all.tw += t.value.tw;
+            all.visited += t.value.visited;
+            freed_walls_.insert(freed_walls_.end(), t.value.freed.begin(), t.value.freed.end());
+            wall_forming_.insert(wall_forming_.end(), t.value.forming.begin(), t.value.forming.end());
+            if (next) next->insert(next->end(), t.value.next.begin(), t.value.next.end());
+        }
+        return all;
+    }
     struct mesh_wall {
         geometry::triangle_mesh mesh;
         geometry::motion_si motion;
