@@ -76,6 +76,8 @@ const char* help = R"(usage: rheometer [options]          (SI units)
   --contact-yield-stress T0c, --contact-plastic-viscosity MUc
                           box only: the contacts' parameters themselves (Pa, Pa s), e.g. from an
                           earlier --calibrate run; the fit is still compared with the wanted ones
+  --preshear P            box only: strain P at the first rate before the first measured one
+                          (default 0), so that the flowing structure forms first
   --films elastic|layer   box only: how two suspension particles meet (wet_contact::film_contact):
                           elastic (default) the dry law on the outer spheres and eq. (4) on the
                           slip; layer the dry law on the cores and eq. (4) on the whole relative
@@ -293,7 +295,7 @@ int main(int argc, char** argv) try {
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
                               "box", "restitution", "films", "calibration-runs",
-                              "contact-yield-stress", "contact-plastic-viscosity"},
+                              "contact-yield-stress", "contact-plastic-viscosity", "preshear"},
                              {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -325,6 +327,7 @@ int main(int argc, char** argv) try {
                              args.number("restitution", 0.3) /* the scene checks (0, 1] */, films,
                              int(args.integer("calibration-runs", 1))};
         if (o.calibration_runs < 1) args.fail("--calibration-runs expects at least 1");
+        o.preshear = check::non_negative("preshear", args.number("preshear", 0.0));
         if (args.has("contact-yield-stress") != args.has("contact-plastic-viscosity"))
             args.fail("--contact-yield-stress and --contact-plastic-viscosity go together");
         if (args.has("contact-yield-stress")) {

@@ -25,6 +25,7 @@ struct options {
     /// --contact-yield-stress, --contact-plastic-viscosity: the contacts' parameters given (from
     /// an earlier calibration); 0: not given
     double contact_tau0 = 0, contact_mu = 0;
+    double preshear = 0;  ///< --preshear: strain at the first rate before the first measured one
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
@@ -164,6 +165,18 @@ inline flow_curve shear(const options& o, const packing& pk, double tau0_c, doub
     auto& creeping = fc.creeping;
     std::size_t steps = 0;
     double previous = 0;
+    if (o.preshear > 0) {  // not measured: the flowing structure forms and ages first
+        const double rate = o.rates.front();
+        s.set_shear_rate(rate * u::per_second);
+        add_affine_shear(s, rate);
+        previous = rate;
+        const std::size_t n = std::size_t(o.preshear / rate / dt);
+        s.run(n);
+        steps += n;
+        const structure ps = measure(s, h_min);
+        std::cerr << "pre-shear: strain " << o.preshear << " at " << rate << " 1/s, d/h " << ps.mean_dh << ", k " << ps.mean_k
+                  << "\n";
+    }
     for (double rate : o.rates) {
         s.set_shear_rate(rate * u::per_second);
         add_affine_shear(s, rate - previous);
