@@ -52,13 +52,16 @@ void bridge_law(benchmark::State& st) {
 }
 BENCHMARK(bridge_law)->Name("bridge/law/mikami");
 
-/// One Bingham suspension contact (eq. 4): shear rate, regularised stress, Rumpf force.
+/// One Bingham suspension contact (eq. 4): shear rate, regularised stress, Rumpf force; on the
+/// tangential slip, or (Layer, film_contact::layer) on the whole relative velocity.
+template <bool Layer>
 void suspension_law(benchmark::State& st) {
     const auto law = contact::suspension::bingham::from_si(20.0, 0.1, 0.5);
     const vec3<double> n(1.0, 0.0, 0.0);
     double vy = 0.01, sum = 0;
     for (auto _ : st) {
-        const auto res = contact::suspension::shear_force(law, n, vec3<double>(0.0, vy, 0.001), 6e-4, 2e-5, 0.55, 5.0);
+        const auto res = Layer ? contact::suspension::layer_force(law, vec3<double>(-0.002, vy, 0.001), 6e-4, 2e-5, 0.55, 5.0)
+                               : contact::suspension::shear_force(law, n, vec3<double>(0.0, vy, 0.001), 6e-4, 2e-5, 0.55, 5.0);
         sum += res.force[1];
         vy = vy < 1.0 ? vy * 1.01 : 0.01;
     }
@@ -66,22 +69,8 @@ void suspension_law(benchmark::State& st) {
     st.counters["sec_per_contact"] =
         benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(suspension_law)->Name("suspension/law/bingham");
-
-/// The same on the whole relative velocity (film_contact::layer: shear and squeeze).
-void suspension_layer_law(benchmark::State& st) {
-    const auto law = contact::suspension::bingham::from_si(20.0, 0.1, 0.5);
-    double vy = 0.01, sum = 0;
-    for (auto _ : st) {
-        const auto res = contact::suspension::layer_force(law, vec3<double>(-0.002, vy, 0.001), 6e-4, 2e-5, 0.55, 5.0);
-        sum += res.force[1];
-        vy = vy < 1.0 ? vy * 1.01 : 0.01;
-    }
-    benchmark::DoNotOptimize(sum);
-    st.counters["sec_per_contact"] =
-        benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(suspension_layer_law)->Name("suspension/law/bingham_layer");
+BENCHMARK(suspension_law<false>)->Name("suspension/law/bingham");
+BENCHMARK(suspension_law<true>)->Name("suspension/law/bingham_layer");
 
 using HM = contact::hertz_mindlin<>;
 using dry = scene<HM>;

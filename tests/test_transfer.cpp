@@ -637,6 +637,41 @@ struct paste_setup {
     }
 };
 
+/// The velocity and spin of particle i that the last force pass saw (velocity Verlet:
+/// v = v_half + dt/2 f/m, the spin likewise).
+template <class Scene>
+Eigen::Vector3d velocity_seen(const Scene& s, std::size_t i) {
+    const auto& p = s.particles();
+    return (p.template column<field::velocity>()[i].eigen() -
+            0.5 * s.time_step() * p.template column<field::force>()[i].eigen() / double(p.template column<field::mass>()[i])).eval();
+}
+template <class Scene>
+Eigen::Vector3d spin_seen(const Scene& s, std::size_t i) {
+    const auto& p = s.particles();
+    return (p.template column<field::angular_velocity>()[i].eigen() -
+            0.5 * s.time_step() * p.template column<field::torque>()[i].eigen() *
+                double(p.template column<field::inv_inertia>()[i]))
+        .eval();
+}
+/// Particles 0 and 1 as the last force pass saw them: unit normal from 0 to 1, outer radii,
+/// centre distance, and the velocity of 0's contact point relative to 1's.
+struct pair_seen {
+    Eigen::Vector3d n, vrel;
+    double r0, r1, dist;
+};
+template <class Scene>
+pair_seen pair_as_seen(const Scene& s) {
+    const auto& p = s.particles();
+    const Eigen::Vector3d xi = p.template column<field::position>()[0].eigen(), xj = p.template column<field::position>()[1].eigen();
+    pair_seen q;
+    q.r0 = p.template column<field::radius>()[0];
+    q.r1 = p.template column<field::radius>()[1];
+    q.dist = (xj - xi).norm();
+    q.n = (xj - xi) / q.dist;
+    q.vrel = velocity_seen(s, 0) - velocity_seen(s, 1) + spin_seen(s, 0).cross(q.r0 * q.n) + spin_seen(s, 1).cross(q.r1 * q.n);
+    return q;
+}
+
 TEST_CASE("threads: the threaded bridge and suspension pass gives the serial result to round-off") {
     // a touching lattice of planes of moist grains (just below their capacity: bridges) and of
     // paste particles (at capacity: suspensions), random velocities, serial and on 2 threads; on
@@ -711,20 +746,8 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
     s.step();
     REQUIRE(s.moisture_state(0) == liquid::state::suspension);
     REQUIRE(s.suspension_contact_count() == 1);
-    // reconstruct the half-step velocities the force pass saw: v = v_half + dt/2 f/m
     const auto& p = s.particles();
-    const double dt = s.time_step();
-    auto half = [&](std::size_t i) {
-        return (p.column<field::velocity>()[i].eigen() - 0.5 * dt * p.column<field::force>()[i].eigen() / double(p.column<field::mass>()[i])).eval();
-    };
-    auto spin = [&](std::size_t i) {
-        return (p.column<field::angular_velocity>()[i].eigen() -
-                0.5 * dt * p.column<field::torque>()[i].eigen() * double(p.column<field::inv_inertia>()[i])).eval();
-    };
-    const Eigen::Vector3d xi = p.column<field::position>()[0].eigen(), xj = p.column<field::position>()[1].eigen();
-    const double r0 = p.column<field::radius>()[0], r1 = p.column<field::radius>()[1], dist = (xj - xi).norm();
-    const Eigen::Vector3d n = (xj - xi) / dist;
-    const Eigen::Vector3d vrel = half(0) - half(1) + spin(0).cross(r0 * n) + spin(1).cross(r1 * n);
+    const auto [n, vrel, r0, r1, dist] = pair_as_seen(s);
     const Eigen::Vector3d vt = vrel - vrel.dot(n) * n;
     // eq. (4) from its parts: paste tau0 20 Pa, mu_p 0.1 Pa s (liquid::cement_paste_type),
     // Papanastasiou m = 0.5 s; r = 2 r0 r1 / (r0 + r1); h = films - overlap; phi = cores / outer
@@ -767,19 +790,7 @@ TEST_CASE("suspension, film_contact layer: a film-film contact carries eq. (4) o
         REQUIRE(s.moisture_state(0) == liquid::state::suspension);
         REQUIRE(s.suspension_contact_count() == 1);
         const auto& p = s.particles();
-        const double dt = s.time_step();
-        auto half = [&](std::size_t i) {
-            return (p.column<field::velocity>()[i].eigen() -
-                    0.5 * dt * p.column<field::force>()[i].eigen() / double(p.column<field::mass>()[i])).eval();
-        };
-        auto spin = [&](std::size_t i) {
-            return (p.column<field::angular_velocity>()[i].eigen() -
-                    0.5 * dt * p.column<field::torque>()[i].eigen() * double(p.column<field::inv_inertia>()[i])).eval();
-        };
-        const Eigen::Vector3d xi = p.column<field::position>()[0].eigen(), xj = p.column<field::position>()[1].eigen();
-        const double r0 = p.column<field::radius>()[0], r1 = p.column<field::radius>()[1], dist = (xj - xi).norm();
-        const Eigen::Vector3d n = (xj - xi) / dist;
-        const Eigen::Vector3d vrel = half(0) - half(1) + spin(0).cross(r0 * n) + spin(1).cross(r1 * n);
+        const auto [n, vrel, r0, r1, dist] = pair_as_seen(s);
         // eq. (4) on the whole relative velocity: tau0 20 Pa, mu_p 0.1 Pa s, m 0.5 s
         const double h = std::max(1e-5, (r0 - rc) + (r1 - rc) - (r0 + r1 - dist));
         const double g = vrel.norm() / h;
@@ -833,12 +844,8 @@ TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its fi
         s.step();
         REQUIRE(s.moisture_state(0) == liquid::state::suspension);
         const auto& p = s.particles();
-        const double dt = s.time_step(), m = double(p.column<field::mass>()[0]);
-        // the velocities the force pass saw: v = v_half + dt/2 f/m (and the spin likewise)
         const Eigen::Vector3d f = p.column<field::force>()[0].eigen();
-        const Eigen::Vector3d v = p.column<field::velocity>()[0].eigen() - 0.5 * dt * f / m;
-        const Eigen::Vector3d w = p.column<field::angular_velocity>()[0].eigen() -
-                                  0.5 * dt * p.column<field::torque>()[0].eigen() * double(p.column<field::inv_inertia>()[0]);
+        const Eigen::Vector3d v = velocity_seen(s, 0), w = spin_seen(s, 0);  // as the force pass saw them
         const double z = p.column<field::position>()[0][2], R = p.column<field::radius>()[0];
         const Eigen::Vector3d n(0, 0, 1);
         const Eigen::Vector3d vwall = moving_wall ? Eigen::Vector3d(-0.02, 0, 0) : Eigen::Vector3d::Zero();

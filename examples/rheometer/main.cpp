@@ -147,6 +147,31 @@ struct grain {
     double core;
 };
 
+/// The paste both cells share: cement-paste films with (tau0, mu_p) at the contacts, no
+/// transfer (the paste is mixed already), the suspension law with regularisation m and layer
+/// floor h_min.
+template <class Scene>
+void set_paste(Scene& s, material_id grain_mat, double tau0, double mu_p, double m, double h_min,
+               wet_contact::film_contact films = wet_contact::film_contact::elastic) {
+    auto liquids = liquid::water_cement_model();
+    liquids.types[1].yield_stress = tau0 * u::pascals;
+    liquids.types[1].plastic_viscosity = mu_p * u::pascal_seconds;
+    s.set_liquids(liquids);
+    s.set_absorption(grain_mat, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+    s.set_transfer_interval(std::size_t(1) << 40);
+    s.set_suspension({.regularisation = m * u::seconds, .min_layer = h_min * u::metres, .films = films});
+}
+/// The grains, each in a film of cement paste at its capacity.
+template <class Scene>
+void add_paste_grains(Scene& s, const std::vector<grain>& grains, material_id grain_mat) {
+    for (const auto& p : grains) {
+        const double cap = liquid::cement_example().of_particle(p.core, 1e-5);
+        s.add_particle({u::xyz(p.x[0], p.x[1], p.x[2]) * u::metres, p.core * u::metres, grain_mat},
+                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
+    }
+    s.set_max_initial_overlap(0.6);
+}
+
 /// Builds the rheometer with paste parameters (tau0, mu_p) at the contacts.
 void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains, double tau0, double mu_p, double m,
            double density, double youngs, wall_id& inner, wall_id& outer, wall_id& top, double top_height) {
@@ -154,13 +179,7 @@ void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains
     const auto steel = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "steel"});
     // no dry friction: the liquid layer carries the shear (eq. 4)
     s.set_default_interaction({.restitution = 0.3, .friction = 0.0});
-    auto liquids = liquid::water_cement_model();
-    liquids.types[1].yield_stress = tau0 * u::pascals;
-    liquids.types[1].plastic_viscosity = mu_p * u::pascal_seconds;
-    s.set_liquids(liquids);
-    s.set_absorption(grain_mat, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
-    s.set_transfer_interval(std::size_t(1) << 40);  // the paste is mixed already: no transfer
-    s.set_suspension({.regularisation = m * u::seconds, .min_layer = 0.05 * g.rc * u::metres});
+    set_paste(s, grain_mat, tau0, mu_p, m, 0.05 * g.rc);
     inner = s.add_wall(geometry::cylinder{u::xyz(0.0, 0.0, 0.0) * u::metres, u::xyz(0.0, 0.0, 1.0), g.r_in * u::metres,
                                           geometry::cylinder::side::outside},
                        steel, {}, "inner cylinder");
@@ -171,12 +190,7 @@ void build(rheo_scene& s, const geometry_si& g, const std::vector<grain>& grains
     top = s.add_wall(geometry::plane{u::xyz(0.0, 0.0, top_height) * u::metres, u::xyz(0.0, 0.0, -1.0)}, steel, {}, "top");
     s.set_liquid_slip(bottom);
     s.set_liquid_slip(top);
-    for (const auto& p : grains) {
-        const double cap = liquid::cement_example().of_particle(p.core, 1e-5);
-        s.add_particle({u::xyz(p.x[0], p.x[1], p.x[2]) * u::metres, p.core * u::metres, grain_mat},
-                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
-    }
-    s.set_max_initial_overlap(0.6);
+    add_paste_grains(s, grains, grain_mat);
 }
 
 std::vector<double> parse_list(const std::string& t) {

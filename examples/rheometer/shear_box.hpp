@@ -33,22 +33,9 @@ inline void build(box_scene& s, double L, const std::vector<grain>& grains, doub
                   double density, double youngs, double rc, double rate, double restitution, bool layer = false) {
     const auto grain_mat = s.add_material({density * u::kilograms_per_cubic_metre, youngs * u::pascals, 0.3, "paste grain"});
     s.set_default_interaction({.restitution = restitution, .friction = 0.0});  // the liquid layer carries the shear
-    auto liquids = liquid::water_cement_model();
-    liquids.types[1].yield_stress = tau0 * u::pascals;
-    liquids.types[1].plastic_viscosity = mu_p * u::pascal_seconds;
-    s.set_liquids(liquids);
-    s.set_absorption(grain_mat, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
-    s.set_transfer_interval(std::size_t(1) << 40);  // the paste is mixed already: no transfer
-    s.set_suspension({.regularisation = m * u::seconds,
-                      .min_layer = 0.05 * rc * u::metres,
-                      .films = layer ? wet_contact::film_contact::layer : wet_contact::film_contact::elastic});
+    set_paste(s, grain_mat, tau0, mu_p, m, 0.05 * rc, layer ? wet_contact::film_contact::layer : wet_contact::film_contact::elastic);
     s.set_lees_edwards(u::xyz(0, 0, 0) * u::metres, u::xyz(L, L, L) * u::metres, rate * u::per_second);
-    for (const auto& p : grains) {
-        const double cap = liquid::cement_example().of_particle(p.core, 1e-5);
-        s.add_particle({u::xyz(p.x[0], p.x[1], p.x[2]) * u::metres, p.core * u::metres, grain_mat},
-                       {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
-    }
-    s.set_max_initial_overlap(0.6);
+    add_paste_grains(s, grains, grain_mat);
 }
 
 /// The packing's contacts through the nearest images (main.cpp's measure_bonds; no walls).
@@ -274,12 +261,6 @@ inline std::vector<double> column_of(const std::vector<std::vector<double>>& row
     return v;
 }
 
-/// The relative contact parameters of the last but one calibration run.
-inline Eigen::Vector2d iterates_x_previous(const std::vector<std::vector<double>>& it, double tau0_c1, double mu_c1) {
-    const auto& p = it[it.size() - 2];
-    return {p[0] / tau0_c1, p[1] / mu_c1};
-}
-
 /// The a-priori compensation (main.cpp), or with --calibrate a calibration on another packing
 /// first. Calibration run 1 on packing 1 (seed + 1000) has its contacts compensated a priori
 /// and gives the material's (tau0_1, mu_1). With one run (--calibration-runs 1) the measured
@@ -313,7 +294,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         const double m1 = regularisation(p1);
         // relative variables: contacts x = (tau0_c / tau0_c1, mu_c / mu_c1), material
         // y = (tau0_fit / tau0, mu_fit / mu_p); the wanted y is (1, 1)
-        Eigen::Vector2d x(1.0, 1.0), y;
+        Eigen::Vector2d x(1.0, 1.0), x_last, y;
         Eigen::Matrix2d J;
         for (int run = 0; run < o.calibration_runs; ++run) {
             const double tc = x[0] * cal_tau0_c, mc = x[1] * cal_mu_c;
@@ -329,7 +310,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
                 a = cal.tau0 / tc;
                 b = cal.mu / mc;
             } else {
-                const Eigen::Vector2d dx = x - iterates_x_previous(iterates, cal_tau0_c, cal_mu_c);
+                const Eigen::Vector2d dx = x - x_last;
                 J += (y_new - y - J * dx) * dx.transpose() / dx.squaredNorm();  // Broyden's update
             }
             y = y_new;
@@ -339,6 +320,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
             Eigen::Vector2d dx = J.fullPivLu().solve(Eigen::Vector2d(1.0, 1.0) - y);
             if (!dx.allFinite()) throw std::runtime_error("calibration: singular Jacobian after run " + std::to_string(run + 1));
             while (!((x + dx).minCoeff() > 0.05 * x.minCoeff())) dx *= 0.5;
+            x_last = x;
             x += dx;
         }
         next_tau0_c = x[0] * cal_tau0_c;
