@@ -66,6 +66,15 @@ struct linked_cells : rebuilt_every_step {
         sorted.resize(n);
         fill_.assign(cell_start.begin(), cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i) sorted[fill_[cell_of[i]]++] = std::uint32_t(i);
+        // positions and radii in the sorted order: the pair search reads them contiguously
+        auto& xs = sorted_position<T>();
+        auto& rs = sorted_radius<T>();
+        xs.resize(n);
+        rs.resize(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            xs[k] = x[sorted[k]];
+            rs[k] = r[sorted[k]];
+        }
     }
 
     /// Half list of the binned particles; rows in contiguous blocks per thread, concatenated
@@ -113,9 +122,11 @@ private:
         using T = typename Store::real;
         const auto* x = s.template data<field::position>();
         const auto* r = s.template data<field::radius>();
+        const vec3<T>* xs = sorted_position<T>().data();
+        const T* rs = sorted_radius<T>().data();
         const T e = T(extra);
         for (std::size_t i = lo; i < hi; ++i) {
-            buf.clear();
+            std::size_t m = 0;  // partners found in this row (buf[0, m))
             const std::int64_t c = cell_of[i];
             const std::int64_t cx = c % dims_[0], cy = (c / dims_[0]) % dims_[1],
                                cz = c / (dims_[0] * dims_[1]);
@@ -128,16 +139,19 @@ private:
                     const std::int64_t rowc = (z * dims_[1] + y) * dims_[0];
                     const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0);
                     const std::int64_t x1 = std::min(cx + 1, dims_[0] - 1);
-                    // cells x0..x1 of this row are contiguous in the sorted list
-                    for (auto k = cell_start[std::size_t(rowc + x0)]; k < cell_start[std::size_t(rowc + x1 + 1)]; ++k) {
+                    // cells x0..x1 of this row are contiguous in the sorted list; every
+                    // candidate writes its slot, the count advances for a partner (branch-free)
+                    const std::size_t k0 = cell_start[std::size_t(rowc + x0)], k1 = cell_start[std::size_t(rowc + x1 + 1)];
+                    if (buf.size() < m + (k1 - k0)) buf.resize(2 * (m + (k1 - k0)));
+                    std::uint32_t* out = buf.data();
+                    for (std::size_t k = k0; k < k1; ++k) {
                         const std::uint32_t j = sorted[k];
-                        if (j <= i) continue;
-                        const T cut = ri + r[j];
-                        if ((xi - x[j]).squaredNorm() < cut * cut) buf.push_back(j);
+                        const T cut = ri + rs[k];
+                        out[m] = j;
+                        m += (j > i) & ((xi - xs[k]).squaredNorm() < cut * cut);
                     }
                 }
-            std::sort(buf.begin(), buf.end());
-            part.insert(part.end(), buf.begin(), buf.end());
+            part.insert(part.end(), buf.begin(), buf.begin() + std::ptrdiff_t(m));
             row[i + 1] = std::uint32_t(part.size());
         }
     }
@@ -156,6 +170,24 @@ private:
     double origin_[3]{0, 0, 0};
     double inv_h_ = 1.0;
     std::vector<std::uint32_t> fill_, buf_;
+    std::vector<vec3<double>> xs_d_;  ///< positions in the sorted order (double scenes)
+    std::vector<vec3<float>> xs_f_;   ///< positions in the sorted order (float scenes)
+    std::vector<double> rs_d_;
+    std::vector<float> rs_f_;
+    template <class T>
+    auto& sorted_position() {
+        if constexpr (std::is_same_v<T, float>) return xs_f_;
+        else return xs_d_;
+    }
+    template <class T>
+    const auto& sorted_position() const { return const_cast<linked_cells*>(this)->sorted_position<T>(); }
+    template <class T>
+    auto& sorted_radius() {
+        if constexpr (std::is_same_v<T, float>) return rs_f_;
+        else return rs_d_;
+    }
+    template <class T>
+    const auto& sorted_radius() const { return const_cast<linked_cells*>(this)->sorted_radius<T>(); }
     struct thread_rows {
         std::vector<std::uint32_t> part, buf;  ///< a block's partners, one row's scratch
     };
