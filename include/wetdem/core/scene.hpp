@@ -1335,8 +1335,34 @@ private:
         build_wall_lists(planes_);
         build_wall_lists(cylinders_);
         build_mesh_lists();
+        weigh_rows();
         if constexpr (bridges) recount_bridge_liquid();  // bridges dropped with their pairs, a new order
         ++rebuilds_;
+    }
+
+    /// The rows' work estimate for the threads' split (first_row_of), from the fresh lists: an
+    /// entry costs 1 (its test), one touching at the build 4 more (gather, law, scatter), a
+    /// plane or cylinder candidate 5. A settling bed's lower rows hold most of the contacts and
+    /// the floor; split by entries alone, their thread finished last (2 threads on settle10k).
+    void weigh_rows() {
+        const std::size_t n = store_.size();
+        row_cost_.clear();
+        if (!use_threads(n)) return;
+        row_cost_.assign(n + 1, 0);
+        const auto& row = pairs_.topo.row;
+        const float* gap = pairs_.gap.data();
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint64_t c = row[i + 1] - row[i];
+            for (auto k = row[i]; k < row[i + 1] && gap[k] <= 0.0f; ++k) c += 4;  // rows are gap-ordered
+            row_cost_[i + 1] = c;
+        }
+        auto candidates = [&](const auto& walls) {
+            for (const auto& w : walls)
+                for (const auto p : w.list.particle) row_cost_[std::size_t(p) + 1] += 5;
+        };
+        candidates(planes_);
+        candidates(cylinders_);
+        for (std::size_t i = 0; i < n; ++i) row_cost_[i + 1] += row_cost_[i];
     }
 
     /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them by
@@ -2403,11 +2429,13 @@ private:
     /// First row of part `part` of `parts` contiguous ranges of rows [0, n) holding equal shares
     /// of the pair-list entries (the ranges the threaded pair and bridge passes own).
     std::size_t first_row_of(std::size_t part, std::size_t parts, std::size_t n) const noexcept {
-        const auto& row = pairs_.topo.row;
         if (part == 0) return 0;
         if (part == parts) return n;
-        const std::uint64_t want = std::uint64_t(row[n]) * part / parts;
-        return std::size_t(std::lower_bound(row.begin(), row.begin() + std::ptrdiff_t(n), std::uint32_t(want)) - row.begin());
+        auto split = [&](const auto& prefix) {  // prefix[i]: the work of rows [0, i)
+            const auto want = std::uint64_t(prefix[n]) * part / parts;
+            return std::size_t(std::lower_bound(prefix.begin(), prefix.begin() + std::ptrdiff_t(n), want) - prefix.begin());
+        };
+        return row_cost_.size() == n + 1 ? split(row_cost_) : split(pairs_.topo.row);
     }
 
     /// d (x) f into the virial sum: d = x_i - x_j, f the force on i.
@@ -2821,6 +2849,7 @@ private:
     pair_topology fresh_;
     std::vector<std::uint32_t> fresh_walls_;
     std::vector<float> gap_scratch_;
+    std::vector<std::uint64_t> row_cost_;  ///< prefix of the rows' work estimate (weigh_rows); empty: by entries
     using clock = std::chrono::steady_clock;
     phase_times phase_{};
     rebuild_count rebuild_causes_{};
