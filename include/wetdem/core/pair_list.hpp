@@ -61,32 +61,64 @@ public:
     /// Replace the topology by a freshly built one and carry flags and histories over by
     /// (i, j); `fresh` gets the old topology back (its buffers are reused by the next build).
     /// Rows may be in any order (the scene orders them by gap): partners are matched by a
-    /// linear scan of the old row (rows are short).
+    /// linear scan of a row (rows are short). Without bridges only closed entries carry
+    /// anything, so each is looked up in the new row; with bridges every new entry is looked up
+    /// in the old row (a bridge outlives its contact).
     void adopt(pair_topology& fresh) {
-        next_closed_.assign(fresh.size(), 0);
-        if constexpr (Stored) next_state_.resize(fresh.size());
+        // the next arrays' old contents are dead: a buffer too small is replaced, not grown (no
+        // copy), with room for the list to grow a quarter (otherwise each build after a
+        // spatial sort, whose remap leaves exact-size buffers, reallocated and faulted in the
+        // histories: a fifth of settle10k's list builds)
+        const std::size_t m = fresh.size();
+        auto fit = [m](auto& v) {
+            if (v.capacity() < m) {
+                v.clear();
+                v.shrink_to_fit();
+                v.reserve(m + m / 4);
+            }
+        };
+        fit(next_closed_);
+        next_closed_.assign(m, 0);
+        if constexpr (Stored) {
+            fit(next_state_);
+            next_state_.resize(m);
+        }
         if constexpr (Bridged) {
-            next_bridged_.assign(fresh.size(), 0);
-            next_volume_.assign(fresh.size(), bridge_liquid{});
+            fit(next_bridged_);
+            fit(next_volume_);
+            next_bridged_.assign(m, 0);
+            next_volume_.assign(m, bridge_liquid{});
         }
         const std::size_t n = std::min(fresh.rows(), topo.rows());
         // rows are independent: on the threads for large lists
         parallel_for(n, [&](std::size_t i) {
-            const std::uint32_t a0 = topo.row[i], ae = topo.row[i + 1];
-            for (std::uint32_t b = fresh.row[i]; b < fresh.row[i + 1]; ++b) {
-                const auto pb = fresh.partner[b];
-                for (std::uint32_t a = a0; a < ae; ++a)
-                    if (topo.partner[a] == pb) {
-                        if (closed[a]) {
+            if constexpr (!Bridged) {
+                const std::uint32_t b0 = fresh.row[i], be = fresh.row[i + 1];
+                for (std::uint32_t a = topo.row[i]; a < topo.row[i + 1]; ++a) {
+                    if (!closed[a]) continue;
+                    const auto pa = topo.partner[a];
+                    for (std::uint32_t b = b0; b < be; ++b)
+                        if (fresh.partner[b] == pa) {
                             next_closed_[b] = 1;
                             if constexpr (Stored) next_state_[b] = state[a];
+                            break;
                         }
-                        if constexpr (Bridged) {
+                }
+            } else {
+                const std::uint32_t a0 = topo.row[i], ae = topo.row[i + 1];
+                for (std::uint32_t b = fresh.row[i]; b < fresh.row[i + 1]; ++b) {
+                    const auto pb = fresh.partner[b];
+                    for (std::uint32_t a = a0; a < ae; ++a)
+                        if (topo.partner[a] == pb) {
+                            if (closed[a]) {
+                                next_closed_[b] = 1;
+                                if constexpr (Stored) next_state_[b] = state[a];
+                            }
                             next_bridged_[b] = bridged[a];
                             next_volume_[b] = bridge_volume[a];
+                            break;
                         }
-                        break;
-                    }
+                }
             }
         });
         closed.swap(next_closed_);
@@ -118,9 +150,16 @@ public:
         t.partner.resize(count[new_n]);
         const bool imaged = !topo.image.empty();
         if (imaged) t.image.resize(count[new_n]);
-        std::vector<State> s(Stored ? count[new_n] : 0);
-        std::vector<std::uint8_t> c(count[new_n], 1), br(Bridged ? count[new_n] : 0);
-        std::vector<bridge_liquid> bv(Bridged ? count[new_n] : 0);
+        // into the next buffers (their contents are dead), which then change places with the
+        // current ones: both keep their capacity for the next builds
+        auto& s = next_state_;
+        auto& c = next_closed_;
+        auto& br = next_bridged_;
+        auto& bv = next_volume_;
+        s.assign(Stored ? count[new_n] : 0, State{});
+        c.assign(count[new_n], 1);
+        br.assign(Bridged ? count[new_n] : 0, 0);
+        bv.assign(Bridged ? count[new_n] : 0, bridge_liquid{});
         std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
         for (std::size_t i = 0; i < old_n; ++i)
             for (auto k = topo.row[i]; k < topo.row[i + 1]; ++k) {
