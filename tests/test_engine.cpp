@@ -61,9 +61,9 @@ std::set<std::pair<std::uint64_t, std::uint64_t>> touching_pairs(const Scene& s)
     return out;
 }
 
-template <class Search>
+template <class Search, class Real = double>
 std::set<std::pair<std::uint64_t, std::uint64_t>> contacts_with(unsigned seed, std::size_t n) {
-    scene<contact::hertz, Search> s;
+    scene<precision<Real>, contact::hertz, Search> s;
     const auto m = s.add_material(glass);
     s.set_default_interaction({.restitution = 0.5});
     random_packing(s, m, n, 0.025, 0.5e-3, 2.0e-3, seed, 0.05);
@@ -98,6 +98,11 @@ TEST_CASE("neighbour searches: brute force, linked cells and Verlet list give th
         CHECK(a.size() > n_contacts_min);  // a real test: many contacts
         CHECK(a == b);
         CHECK(a == c);
+        // single precision: the searches read their own (float) copies of the columns
+        const auto af = contacts_with<neighbour::brute_force, float>(seed, 1500);
+        CHECK(af.size() > n_contacts_min);
+        CHECK(af == contacts_with<neighbour::linked_cells, float>(seed, 1500));
+        CHECK(af == contacts_with<neighbour::verlet_list<>, float>(seed, 1500));
     }
 }
 
