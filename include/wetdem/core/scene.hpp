@@ -1365,8 +1365,8 @@ private:
         for (std::size_t i = 0; i < n; ++i) row_cost_[i + 1] += row_cost_[i];
     }
 
-    /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them by
-    /// partner) and records the gaps in pairs_.gap.
+    /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them in an
+    /// order of its own; ties keep it) and records the gaps in pairs_.gap.
     void order_rows_by_gap(pair_topology& t) {
         const auto& x = col<field::position>();
         const auto& r = col<field::radius>();
@@ -2427,7 +2427,8 @@ private:
     }
 
     /// First row of part `part` of `parts` contiguous ranges of rows [0, n) holding equal shares
-    /// of the pair-list entries (the ranges the threaded pair and bridge passes own).
+    /// of the rows' work estimate (weigh_rows; of the list entries where there is none): the
+    /// ranges the threaded pair and bridge passes own.
     std::size_t first_row_of(std::size_t part, std::size_t parts, std::size_t n) const noexcept {
         if (part == 0) return 0;
         if (part == parts) return n;

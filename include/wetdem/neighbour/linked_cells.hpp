@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "../config.hpp"
@@ -67,13 +68,12 @@ struct linked_cells : rebuilt_every_step {
         fill_.assign(cell_start.begin(), cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i) sorted[fill_[cell_of[i]]++] = std::uint32_t(i);
         // positions and radii in the sorted order: the pair search reads them contiguously
-        auto& xs = sorted_position<T>();
-        auto& rs = sorted_radius<T>();
-        xs.resize(n);
-        rs.resize(n);
+        auto& cols = sorted_of<T>();
+        cols.x.resize(n);
+        cols.r.resize(n);
         for (std::size_t k = 0; k < n; ++k) {
-            xs[k] = x[sorted[k]];
-            rs[k] = r[sorted[k]];
+            cols.x[k] = x[sorted[k]];
+            cols.r[k] = r[sorted[k]];
         }
     }
 
@@ -122,8 +122,8 @@ private:
         using T = typename Store::real;
         const auto* x = s.template data<field::position>();
         const auto* r = s.template data<field::radius>();
-        const vec3<T>* xs = sorted_position<T>().data();
-        const T* rs = sorted_radius<T>().data();
+        const vec3<T>* xs = sorted_of<T>().x.data();
+        const T* rs = sorted_of<T>().r.data();
         const T e = T(extra);
         for (std::size_t i = lo; i < hi; ++i) {
             std::size_t m = 0;  // partners found in this row (buf[0, m))
@@ -170,24 +170,24 @@ private:
     double origin_[3]{0, 0, 0};
     double inv_h_ = 1.0;
     std::vector<std::uint32_t> fill_, buf_;
-    std::vector<vec3<double>> xs_d_;  ///< positions in the sorted order (double scenes)
-    std::vector<vec3<float>> xs_f_;   ///< positions in the sorted order (float scenes)
-    std::vector<double> rs_d_;
-    std::vector<float> rs_f_;
+    /// Positions and radii in the sorted order, in the scene's precision.
     template <class T>
-    auto& sorted_position() {
-        if constexpr (std::is_same_v<T, float>) return xs_f_;
-        else return xs_d_;
+    struct sorted_columns {
+        std::vector<vec3<T>> x;
+        std::vector<T> r;
+    };
+    sorted_columns<double> sorted_d_;
+    sorted_columns<float> sorted_f_;
+    template <class T>
+    sorted_columns<T>& sorted_of() {
+        if constexpr (std::is_same_v<T, float>) return sorted_f_;
+        else return sorted_d_;
     }
     template <class T>
-    const auto& sorted_position() const { return const_cast<linked_cells*>(this)->sorted_position<T>(); }
-    template <class T>
-    auto& sorted_radius() {
-        if constexpr (std::is_same_v<T, float>) return rs_f_;
-        else return rs_d_;
+    const sorted_columns<T>& sorted_of() const {
+        if constexpr (std::is_same_v<T, float>) return sorted_f_;
+        else return sorted_d_;
     }
-    template <class T>
-    const auto& sorted_radius() const { return const_cast<linked_cells*>(this)->sorted_radius<T>(); }
     struct thread_rows {
         std::vector<std::uint32_t> part, buf;  ///< a block's partners, one row's scratch
     };
