@@ -304,29 +304,26 @@ struct shear_response {
     T damping;      ///< c = |force| / |v_t| (N s/m): force = -c v_t
 };
 
-/// Eq. (4) for one contact: force = -c v_t with c = A eta_s(gammadot) / h, A = 4 pi r^2 / (phi k)
-/// and eta_s = tau / gammadot the secant viscosity, so that |force| = A tau(|v_t| / h) (and 0
-/// without slip, no 0/0). `normal` unit, `v_rel` the velocity of i's contact point relative to
-/// j's (contact::pair_kinematics), h > 0 from layer_thickness, phi in (0, 1], k > 0 (unchecked).
-template <rheology R, std::floating_point T>
-WETDEM_ALWAYS_INLINE shear_response<T> shear_force(const R& law, const vec3<T>& normal, const vec3<T>& v_rel, T r,
-                                                   T h, T phi, T k) noexcept {
-    const vec3<T> vt = tangential_velocity(normal, v_rel);
-    const T g = std::sqrt(norm2(vt)) / h;
-    const T eta = law.secant_viscosity(g);
-    const T c = rumpf_area(r, phi, k) * eta / h;
-    return {T(-1) * c * vt, g, eta * g, c};
-}
-
 /// Eq. (4) on the whole relative velocity (film_contact::layer): the layer is sheared and
-/// squeezed, gammadot = |v_rel| / h, force = -c v_rel with c = A eta_s(gammadot) / h, so that
-/// |force| = A tau(|v_rel| / h), opposing the relative motion of the contact points.
+/// squeezed, gammadot = |v_rel| / h, force = -c v_rel with c = A eta_s(gammadot) / h,
+/// A = 4 pi r^2 / (phi k) and eta_s = tau / gammadot the secant viscosity, so that |force| =
+/// A tau(|v_rel| / h) (and 0 without relative motion, no 0/0), opposing the relative motion of
+/// the contact points. `v_rel` the velocity of i's contact point relative to j's
+/// (contact::pair_kinematics), h > 0 from layer_thickness, phi in (0, 1], k > 0 (unchecked).
 template <rheology R, std::floating_point T>
 WETDEM_ALWAYS_INLINE shear_response<T> layer_force(const R& law, const vec3<T>& v_rel, T r, T h, T phi, T k) noexcept {
     const T g = std::sqrt(norm2(v_rel)) / h;
     const T eta = law.secant_viscosity(g);
     const T c = rumpf_area(r, phi, k) * eta / h;
     return {T(-1) * c * v_rel, g, eta * g, c};
+}
+
+/// Eq. (4) for one contact on its tangential slip (film_contact::elastic): layer_force on
+/// v_t = v_rel - (v_rel . n) n, so force = -c v_t and gammadot = |v_t| / h. `normal` unit.
+template <rheology R, std::floating_point T>
+WETDEM_ALWAYS_INLINE shear_response<T> shear_force(const R& law, const vec3<T>& normal, const vec3<T>& v_rel, T r,
+                                                   T h, T phi, T k) noexcept {
+    return layer_force(law, tangential_velocity(normal, v_rel), r, h, phi, k);
 }
 
 // ---- stability -----------------------------------------------------------------------------------
