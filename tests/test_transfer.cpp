@@ -672,6 +672,25 @@ pair_seen pair_as_seen(const Scene& s) {
     return q;
 }
 
+/// The paste of paste_setup (liquid::cement_paste_type): tau0 20 Pa, mu_p 0.1 Pa s, with the
+/// Papanastasiou regularisation m = 0.5 s: tau(gammadot) in Pa.
+double paste_stress(double gammadot) { return 20.0 * (1 - std::exp(-0.5 * gammadot)) + 0.1 * gammadot; }
+/// Eq. (4) written out for a pair of paste_setup particles as the force pass saw them, on their
+/// first step (k = 1): h = films - overlap (at least 1e-5 m), gammadot = speed / h,
+/// r = 2 r0 r1 / (r0 + r1), phi = cores / outer spheres, F = 4 pi r^2 tau / (phi k).
+struct paste_layer {
+    double h, gammadot, force;
+};
+paste_layer paste_pair_layer(const pair_seen& q, double rc, double speed) {
+    paste_layer out;
+    out.h = std::max(1e-5, (q.r0 - rc) + (q.r1 - rc) - (q.r0 + q.r1 - q.dist));
+    out.gammadot = speed / out.h;
+    const double phi = (2 * rc * rc * rc) / (q.r0 * q.r0 * q.r0 + q.r1 * q.r1 * q.r1), k = 1;
+    const double r = 2 * q.r0 * q.r1 / (q.r0 + q.r1);
+    out.force = 4 * std::numbers::pi * r * r * paste_stress(out.gammadot) / (phi * k);
+    return out;
+}
+
 TEST_CASE("threads: the threaded bridge and suspension pass gives the serial result to round-off") {
     // a touching lattice of planes of moist grains (just below their capacity: bridges) and of
     // paste particles (at capacity: suspensions), random velocities, serial and on 2 threads; on
@@ -747,16 +766,11 @@ TEST_CASE("suspension: two suspension particles sliding past each other feel the
     REQUIRE(s.moisture_state(0) == liquid::state::suspension);
     REQUIRE(s.suspension_contact_count() == 1);
     const auto& p = s.particles();
-    const auto [n, vrel, r0, r1, dist] = pair_as_seen(s);
-    const Eigen::Vector3d vt = vrel - vrel.dot(n) * n;
-    // eq. (4) from its parts: paste tau0 20 Pa, mu_p 0.1 Pa s (liquid::cement_paste_type),
-    // Papanastasiou m = 0.5 s; r = 2 r0 r1 / (r0 + r1); h = films - overlap; phi = cores / outer
-    const double h = std::max(1e-5, (r0 - rc) + (r1 - rc) - (r0 + r1 - dist));
-    const double g = vt.norm() / h;
-    const double tau = 20.0 * (1 - std::exp(-0.5 * g)) + 0.1 * g;
-    const double phi = (2 * rc * rc * rc) / (r0 * r0 * r0 + r1 * r1 * r1), k = 1;
-    const double r = 2 * r0 * r1 / (r0 + r1);
-    const double expect = 4 * std::numbers::pi * r * r * tau / (phi * k);
+    const pair_seen q = pair_as_seen(s);
+    const Eigen::Vector3d n = q.n, vt = q.vrel - q.vrel.dot(n) * n;
+    // eq. (4) from its parts, on the tangential slip
+    const paste_layer eq4 = paste_pair_layer(q, rc, vt.norm());
+    const double g = eq4.gammadot, expect = eq4.force;
     const Eigen::Vector3d f0 = p.column<field::force>()[0].eigen();
     const Eigen::Vector3d ft = f0 - f0.dot(n) * n;
     MESSAGE("gammadot " << g << " 1/s, tangential force " << ft.norm() << " N, eq. (4) " << expect << " N");
@@ -790,14 +804,13 @@ TEST_CASE("suspension, film_contact layer: a film-film contact carries eq. (4) o
         REQUIRE(s.moisture_state(0) == liquid::state::suspension);
         REQUIRE(s.suspension_contact_count() == 1);
         const auto& p = s.particles();
-        const auto [n, vrel, r0, r1, dist] = pair_as_seen(s);
-        // eq. (4) on the whole relative velocity: tau0 20 Pa, mu_p 0.1 Pa s, m 0.5 s
-        const double h = std::max(1e-5, (r0 - rc) + (r1 - rc) - (r0 + r1 - dist));
-        const double g = vrel.norm() / h;
-        const double tau = 20.0 * (1 - std::exp(-0.5 * g)) + 0.1 * g;
-        const double phi = (2 * rc * rc * rc) / (r0 * r0 * r0 + r1 * r1 * r1), k = 1;
-        const double r = 2 * r0 * r1 / (r0 + r1);
-        const Eigen::Vector3d layer = -4 * std::numbers::pi * r * r * tau / (phi * k) * vrel.normalized();
+        const pair_seen q = pair_as_seen(s);
+        const Eigen::Vector3d n = q.n, vrel = q.vrel;
+        const double dist = q.dist;
+        // eq. (4) on the whole relative velocity
+        const paste_layer eq4 = paste_pair_layer(q, rc, vrel.norm());
+        const double h = eq4.h, g = eq4.gammadot;
+        const Eigen::Vector3d layer = -eq4.force * vrel.normalized();
         // Hertz between the cores (R* = rc / 2, E* = E / (2 (1 - nu^2))), repulsive, on i along -n
         const double delta = std::max(0.0, 2 * rc - dist);
         const double e_star = 5e6 / (2 * (1 - 0.3 * 0.3));
@@ -854,8 +867,7 @@ TEST_CASE("suspension: a suspension particle on a wall feels eq. (4) over its fi
         // eq. (4) from its parts: r = R, h = film - overlap, phi = (core / R)^3, k = 1 (first step)
         const double h = std::max(1e-5, (R - rc) - (R - z));
         const double g = vt.norm() / h;
-        const double tau = 20.0 * (1 - std::exp(-0.5 * g)) + 0.1 * g;
-        const double expect = 4 * std::numbers::pi * R * R * tau / (std::pow(rc / R, 3) * 1.0);
+        const double expect = 4 * std::numbers::pi * R * R * paste_stress(g) / (std::pow(rc / R, 3) * 1.0);
         const Eigen::Vector3d ft = f - f.dot(n) * n;
         const Eigen::Vector3d fw = s.wall_force(floor).si();
         return std::tuple{ft.norm(), expect, ft.dot(vt), (fw - fw.dot(n) * n + ft).norm()};
