@@ -109,6 +109,36 @@ void steps(benchmark::State& st, fill f) {
     st.counters["particle_steps_per_s"] =
         benchmark::Counter(double(s.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
+/// A dense bed of suspension particles (cores in cement paste at capacity, the outer spheres the
+/// block's 1 mm spheres): every touching pair is a suspension contact (eq. 4), on the slip
+/// (`Layer` false) or the whole relative velocity with the dry law on the cores (film_contact::layer).
+template <bool Layer>
+void wet_suspension(benchmark::State& st) {
+    scene<HM, transfer::paper_model<2>, wet_contact::bridges_and_suspension> s;
+    const int side = int(std::cbrt(double(st.range(0))) + 0.5);
+    auto liquids = liquid::water_cement_model();
+    s.set_liquids(liquids);
+    s.set_transfer({});
+    s.set_transfer_interval(std::size_t(1) << 40);
+    s.set_suspension({.regularisation = 0.5 * u::seconds, .min_layer = 5e-6 * u::metres,
+                      .films = Layer ? wet_contact::film_contact::layer : wet_contact::film_contact::elastic});
+    bench::dense_block(s, side, 0.05, 1, [&](const particle& p, std::size_t) {
+        particle core = p;
+        core.radius = (1e-3 / 1.228) * u::metres;
+        const double cap = liquid::cement_example().of_particle(units::si_value(core.radius), 1e-5);
+        s.add_particle(core, {cap * u::cubic_metres, {0.6, 0.4}, 1e-5 * u::metres});
+    });
+    s.set_absorption(material_id{0}, {1e-13 * u::square_metres, liquid::cement_example(), 1e-5 * u::metres});
+    s.set_max_initial_overlap(0.6);
+    s.set_time_step(std::min(5e-6, 0.5 * units::si_value(s.critical_time_step())) * u::seconds);
+    s.prepare();
+    s.run(200);
+    for (auto _ : st) s.step();
+    st.counters["particles"] = double(s.size());
+    st.counters["suspension_contacts"] = double(s.suspension_contact_count());
+    st.counters["particle_steps_per_s"] =
+        benchmark::Counter(double(s.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
 void dry_bed(benchmark::State& st) { steps<dry>(st, fill::none); }
 void wet_no_liquid(benchmark::State& st) { steps<wet>(st, fill::none); }
 void wet_moist(benchmark::State& st) { steps<wet>(st, fill::moist); }
@@ -119,6 +149,8 @@ BENCHMARK(wet_no_liquid)->Name("step/wet/no_liquid")->Arg(27000);
 BENCHMARK(wet_moist)->Name("step/wet/moist")->Arg(27000);
 BENCHMARK(wet_mixed)->Name("step/wet/mixed")->Arg(27000);
 BENCHMARK(wet_moist_bridged)->Name("step/wet/moist_bridges")->Arg(27000);
+BENCHMARK(wet_suspension<false>)->Name("step/wet/suspension")->Arg(27000);
+BENCHMARK(wet_suspension<true>)->Name("step/wet/suspension_layer")->Arg(27000);
 }  // namespace
 
 BENCHMARK_MAIN();

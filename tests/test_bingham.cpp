@@ -191,6 +191,21 @@ TEST_CASE("random isotropic network: apparent yield factor ~ 4/pi, viscous facto
     CHECK(rel(slope, viscous_factor * mu_p * d / h) < 1e-9);
 }
 
+TEST_CASE("the branch-free exponential of the regularisation against libm's exp and expm1") {
+    // detail::exp_neg and one_minus_exp_over_x replace library calls in the vectorised loops
+    double worst_exp = 0, worst_ratio = 0;
+    for (double x = 1e-14; x < 2e3; x *= 1.013) {
+        if (x < 700) worst_exp = std::max(worst_exp, rel(s::detail::exp_neg(x), std::exp(-x)));
+        worst_ratio = std::max(worst_ratio, rel(s::detail::one_minus_exp_over_x(x), -std::expm1(-x) / x));
+    }
+    CHECK(worst_exp < 1e-15);    // a few ulp: range reduction by ln 2 (exact product) and a degree-13 series
+    CHECK(worst_ratio < 2e-15);  // the cancellation above x = 0.1 costs at most a factor ~10
+    CHECK(s::detail::exp_neg(0.0) == 1.0);
+    CHECK(s::detail::one_minus_exp_over_x(0.0) == 1.0);
+    CHECK(s::detail::one_minus_exp_over_x(1e6) * 1e6 == doctest::Approx(1.0).epsilon(1e-15));  // exp(-x) -> 0
+    CHECK(std::abs(s::detail::one_minus_exp_over_x(0.05f) - float(-std::expm1(-0.05) / 0.05)) < 1e-7f);
+}
+
 TEST_CASE("Herschel-Bulkley with n = 1 is the Bingham law") {
     const auto b = s::bingham::from_si(12.0, 0.3, 0.2);
     const auto hb = s::herschel_bulkley::from_si(12.0, 0.3, 1.0, 0.2);

@@ -32,7 +32,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <concepts>
 #include <limits>
 #include <numbers>
@@ -52,13 +54,40 @@ namespace wetdem::contact::suspension {
 using shear_rate = units::quantity<units::si::frequency>;
 
 namespace detail {
-/// (1 - exp(-x)) / x for x >= 0, accurate through x = 0 (-> 1).
+/// exp(-x) for x >= 0 without a branch or a library call, so that a loop over contacts
+/// vectorises (libm's exp does not without -ffast-math). x = n ln2 + r with |r| <= ln2/2, then
+/// exp(-x) = 2^-n exp(-r), exp(-r) by its Taylor series to r^13 (truncation < 5e-18 relative);
+/// x above 700 is taken as 700 (exp(-700) ~ 1e-304: the result is 0 to double precision for
+/// every use here, 1 - exp(-x) = 1). Relative error a few ulp.
+WETDEM_ALWAYS_INLINE double exp_neg(double x) noexcept {
+    constexpr double log2e = 1.4426950408889634, ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;  // hi: 32 bits, n * hi exact
+    constexpr double shifter = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+    const double xc = std::min(x, 700.0);
+    const double big = xc * log2e + shifter;
+    const double n = big - shifter;                  // round(x / ln2)
+    const double r = (xc - n * ln2_hi) - n * ln2_lo;  // |r| <= ln2 / 2, exp(-x) = 2^-n exp(-r)
+    double p = 1.0 / 6227020800.0;                   // 1/13!
+    constexpr double inv_fact[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
+                                     1.0 / 40320.0,     1.0 / 5040.0,     1.0 / 720.0,     1.0 / 120.0,
+                                     1.0 / 24.0,        1.0 / 6.0,        0.5,             1.0,
+                                     1.0};
+    for (double c : inv_fact) p = c - r * p;  // sum of (-r)^k / k!, Horner
+    const std::int64_t bits = (1023 - (std::bit_cast<std::int64_t>(big) & 0xffff)) << 52;  // 2^-n, n in [0, 1010]
+    return p * std::bit_cast<double>(bits);
+}
+/// (1 - exp(-x)) / x for x >= 0, accurate through x = 0 (-> 1), branch-free: its series below
+/// x = 0.1 (to x^9, truncation < 3e-18 relative), (1 - exp_neg(x)) / x above (cancellation costs
+/// at most a factor 1/(1 - e^-0.1) ~ 10 on exp_neg's few ulp). Float computes in double.
 template <class T>
-WETDEM_ALWAYS_INLINE T one_minus_exp_over_x(T x) noexcept {
-    const bool small = x <= T(1e-4);
-    const T series = T(1) - x * (T(0.5) - x * (T(1) / T(6) - x / T(24)));  // error x^4/120
-    const T direct = -std::expm1(-x) / (small ? T(1) : x);
-    return small ? series : direct;
+WETDEM_ALWAYS_INLINE T one_minus_exp_over_x(T x_in) noexcept {
+    const double x = double(x_in);
+    double series = 1.0 / 3628800.0;  // 1/10!
+    constexpr double inv_fact[9] = {1.0 / 362880.0, 1.0 / 40320.0, 1.0 / 5040.0, 1.0 / 720.0, 1.0 / 120.0,
+                                    1.0 / 24.0,     1.0 / 6.0,     0.5,          1.0};
+    for (double c : inv_fact) series = c - x * series;  // sum of (-x)^k / (k+1)!
+    const bool small = x <= 0.1;
+    const double direct = (1.0 - exp_neg(x)) / (small ? 1.0 : x);
+    return T(small ? series : direct);
 }
 inline double regularisation(double m) {
     if (!(m > 0.0) || !std::isfinite(m)) throw invalid_parameter("m (regularisation time)", m, "(0, inf) s");

@@ -35,6 +35,7 @@
 #include "error.hpp"
 #include "fields.hpp"
 #include "contact_batch.hpp"
+#include "suspension_batch.hpp"
 #include "pair_list.hpp"
 #include "parallel.hpp"
 #include "particle.hpp"
@@ -116,6 +117,8 @@ public:
                                typename transfer_type::fields,
                                std::conditional_t<tracks_growth, meta::type_list<field::reference_radius>, meta::type_list<>>>;
     using store_type = particle_store<real, fields>;
+    /// The lanes of the suspension pairs (suspension_batch.hpp).
+    using suspension_batch_type = detail::suspension_batch<rotating>;
     using state_type = typename law::template state<real>;
     using coefficients_type = typename law::template coefficients<real>;
 
@@ -1809,6 +1812,7 @@ private:
             else apply_share(c);
         };
         std::size_t suspension_pairs = 0;
+        [[maybe_unused]] std::conditional_t<suspensions, suspension_batch_type, char> sb;
         const auto& row = pairs_.topo.row;
         const auto& partner = pairs_.topo.partner;
         [[maybe_unused]] Eigen::Matrix3d* virial = nullptr;
@@ -1829,11 +1833,8 @@ private:
                     if (st[i] == std::uint8_t(liquid::state::suspension) &&
                         st[j] == std::uint8_t(liquid::state::suspension)) {
                         rupture();
-                        partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 0, 0};
-                        if (suspension_pair(i, j, k, c)) {
-                            ++suspension_pairs;
-                            to_partner(c);
-                        }
+                        suspension_pairs += gather_suspension(sb, i, j, k);
+                        if (sb.full()) flush_suspension(sb, to_partner);
                         continue;
                     }
                 if (!(L[i] > 0 || L[j] > 0) || !rules.can_bridge(i) || !rules.can_bridge(j)) {
@@ -1893,6 +1894,7 @@ private:
                 c.f = -fij;
                 to_partner(c);
             }
+        if constexpr (suspensions) flush_suspension(sb, to_partner);
         return suspension_pairs;
     }
 
@@ -1987,50 +1989,92 @@ private:
             w.power = -(w.force.dot(vel.v) + w.torque.dot(vel.w));
         }
     }
-    /// Eq. (4) on one pair of suspension particles whose outer spheres overlap: the Bingham
-    /// shear force F = -c v_t, |F| = 4 pi r^2 tau(|v_t| / h) / (phi k) (contact/bingham.hpp), with
+    /// Eq. (4) on the pairs of suspension particles whose outer spheres overlap: the Bingham
+    /// force F = -c v, |F| = 4 pi r^2 tau(|v| / h) / (phi k) (contact/bingham.hpp), with
     /// r = 2 r_i r_j / (r_i + r_j), h the liquid layer between the cores (films minus overlap,
-    /// at least h_min), k the mean coordination of the two (outer-sphere contacts, last step) and
-    /// phi the pair's solid fraction (core volumes over outer volumes). Tangential only, or with
-    /// film_contact::layer on the whole relative velocity (the dry law then sees the cores).
-    bool suspension_pair(std::size_t i, std::size_t j, [[maybe_unused]] std::size_t entry, partner_share& to_j) requires suspensions {
+    /// at least h_min), k the mean coordination of the two (outer-sphere contacts, last step, at
+    /// least 1) and phi the pair's solid fraction (core volumes over outer volumes); v the
+    /// tangential slip of the contact points, or with film_contact::layer their whole relative
+    /// velocity (the dry law then sees the cores). gather_suspension writes the pair (row i,
+    /// entry e) into the next lane and keeps it there only when the outer spheres overlap (a
+    /// branch-free compaction, as in pair_rows: the test is unpredictable), counting the contact
+    /// for i; flush_suspension gathers the rest of each lane, evaluates the lanes
+    /// (suspension_batch.hpp) and scatters forces, torques and j's share.
+    bool gather_suspension(suspension_batch_type& b, std::size_t i, std::size_t j, std::size_t e) requires suspensions {
         const auto* x = store_.template data<field::position>();
+        const auto* r = store_.template data<field::radius>();
+        vec3<double> d = (x[j] - x[i]).template cast<double>();
+        if constexpr (periodic) d += image_shift_[pairs_.topo.image[e]].template cast<double>();
+        const double rs = double(r[i]) + double(r[j]);
+        const bool overlapping = norm2(d) < rs * rs;
+        const int q = b.n;
+        b.i[q] = std::uint32_t(i);
+        b.j[q] = std::uint32_t(j);
+        b.e[q] = std::uint32_t(e);
+        b.dx[q] = d[0];
+        b.dy[q] = d[1];
+        b.dz[q] = d[2];
+        b.n += overlapping;
+        next_coordination_[i] += overlapping;
+        return overlapping;
+    }
+    template <class ToPartner>
+    void flush_suspension(suspension_batch_type& b, ToPartner& to_partner) requires suspensions {
+        if (b.n == 0) return;
         const auto* v = store_.template data<field::velocity>();
         const auto* r = store_.template data<field::radius>();
         const auto* core = store_.template data<field::core_radius>();
         const auto* type = store_.template data<field::liquid_type>();
+        const std::size_t nt = wet_.types().size();
+        for (int q = 0; q < b.n; ++q) {
+            const std::size_t i = b.i[q], j = b.j[q];
+            vec3<double> vrel = (v[i] - v[j]).template cast<double>();
+            if constexpr (periodic) vrel -= image_velocity_[pairs_.topo.image[b.e[q]]].template cast<double>();
+            b.vx[q] = vrel[0];
+            b.vy[q] = vrel[1];
+            b.vz[q] = vrel[2];
+            if constexpr (rotating) {
+                const auto* w = store_.template data<field::angular_velocity>();
+                for (int c = 0; c < 3; ++c) {
+                    b.wi[c][q] = double(w[i][c]);
+                    b.wj[c][q] = double(w[j][c]);
+                }
+            }
+            b.ri[q] = double(r[i]);
+            b.rj[q] = double(r[j]);
+            b.ci[q] = double(core[i]);
+            b.cj[q] = double(core[j]);
+            b.k[q] = std::max(1.0, 0.5 * double(coordination_[i] + coordination_[j]));
+            const auto& law = bingham_table_[std::size_t(type[i]) * nt + type[j]];
+            b.tau0[q] = law.tau0;
+            b.mu_p[q] = law.mu_p;
+        }
+        if (core_contacts_) b.template evaluate<true>(suspension_m_, suspension_h_min_);
+        else b.template evaluate<false>(suspension_m_, suspension_h_min_);
         auto* f = store_.template data<field::force>();
-        vec3<double> d = (x[j] - x[i]).template cast<double>();
-        if constexpr (periodic) d += image_shift_[pairs_.topo.image[entry]].template cast<double>();
-        const double dist = d.norm(), ri = double(r[i]), rj = double(r[j]);
-        const double overlap = ri + rj - dist;
-        if (!(overlap > 0)) return false;
-        ++next_coordination_[i];
-        to_j.touch = 1;
-        const vec3<double> nrm = d / dist;  // from i to j
-        vec3<double> vrel = (v[i] - v[j]).template cast<double>();
-        if constexpr (periodic) vrel -= image_velocity_[pairs_.topo.image[entry]].template cast<double>();
-        if constexpr (rotating) {
-            const auto* w = store_.template data<field::angular_velocity>();
-            vrel += cross(w[i].template cast<double>(), ri * nrm) + cross(w[j].template cast<double>(), rj * nrm);
+        [[maybe_unused]] auto* tq = rotating ? store_.template data<field::torque>() : nullptr;
+        [[maybe_unused]] double vir[3][3] = {};  // this batch's virial, summed here (no aliasing with f)
+        for (int q = 0; q < b.n; ++q) {
+            const vec3<double> F(b.f[0][q], b.f[1][q], b.f[2][q]);
+            partner_share c{b.j[q], -F.template cast<real>(), vec3<real>::Zero(), 0, 1};
+            f[b.i[q]] += F.template cast<real>();
+            if constexpr (periodic) {
+                const double dq[3] = {-b.dx[q], -b.dy[q], -b.dz[q]};
+                for (int a = 0; a < 3; ++a)
+                    for (int e = 0; e < 3; ++e) vir[a][e] += dq[a] * F[e];
+            }
+            if constexpr (rotating) {
+                tq[b.i[q]] += vec3<real>(real(b.ti[0][q]), real(b.ti[1][q]), real(b.ti[2][q]));
+                c.tau = vec3<real>(real(b.tj[0][q]), real(b.tj[1][q]), real(b.tj[2][q]));
+            }
+            to_partner(c);
         }
-        const double ci = double(core[i]), cj = double(core[j]);
-        const double phi = (ci * ci * ci + cj * cj * cj) / (ri * ri * ri + rj * rj * rj);
-        const double k = std::max(1.0, 0.5 * double(coordination_[i] + coordination_[j]));
-        const auto& law = bingham_table_[std::size_t(type[i]) * wet_.types().size() + type[j]];
-        const double rr = contact::suspension::rumpf_radius(ri, rj);
-        const double h = contact::suspension::layer_thickness((ri - ci) + (rj - cj), overlap, suspension_h_min_);
-        const auto res = core_contacts_ ? contact::suspension::layer_force(law, vrel, rr, h, phi, k)
-                                        : contact::suspension::shear_force(law, nrm, vrel, rr, h, phi, k);
-        f[i] += res.force.template cast<real>();
-        to_j.f = -res.force.template cast<real>();
-        if constexpr (periodic) add_virial(virial_threads_[std::size_t(thread_id())].value, -d, res.force);
-        if constexpr (rotating) {
-            auto* tq = store_.template data<field::torque>();
-            tq[i] += cross(ri * nrm, res.force).template cast<real>();
-            to_j.tau = cross(rj * nrm, res.force).template cast<real>();
+        if constexpr (periodic) {
+            Eigen::Matrix3d& w = virial_threads_[std::size_t(thread_id())].value;
+            for (int a = 0; a < 3; ++a)
+                for (int e = 0; e < 3; ++e) w(a, e) += vir[a][e];
         }
-        return true;
+        b.n = 0;
     }
     /// Eq. (4) between a suspension particle and an analytic wall its outer sphere overlaps: the
     /// wall is coated by the particle's own liquid, the layer is the film minus the overlap (at
