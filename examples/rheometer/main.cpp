@@ -78,6 +78,7 @@ const char* help = R"(usage: rheometer [options]          (SI units)
                           earlier --calibrate run; the fit is still compared with the wanted ones
   --preshear P            box only: strain P at the first rate before the first measured one
                           (default 0), so that the flowing structure forms first
+  --polydispersity P      box only: core radii uniform in core-radius (1 +- P) (default 0.1)
   --films elastic|layer   box only: how two suspension particles meet (wet_contact::film_contact):
                           elastic (default) the dry law on the outer spheres and eq. (4) on the
                           slip; layer the dry law on the cores and eq. (4) on the whole relative
@@ -309,7 +310,7 @@ int main(int argc, char** argv) try {
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
                               "box", "restitution", "films", "calibration-runs",
-                              "contact-yield-stress", "contact-plastic-viscosity", "preshear"},
+                              "contact-yield-stress", "contact-plastic-viscosity", "preshear", "polydispersity"},
                              {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -342,6 +343,8 @@ int main(int argc, char** argv) try {
                              int(args.integer("calibration-runs", 1))};
         if (o.calibration_runs < 1) args.fail("--calibration-runs expects at least 1");
         o.preshear = check::non_negative("preshear", args.number("preshear", 0.0));
+        o.spread = args.number("polydispersity", 0.1);
+        if (!(o.spread >= 0 && o.spread < 0.5)) args.fail("--polydispersity expects a number in [0, 0.5), got " + std::to_string(o.spread));
         if (args.has("contact-yield-stress") != args.has("contact-plastic-viscosity"))
             args.fail("--contact-yield-stress and --contact-plastic-viscosity go together");
         if (args.has("contact-yield-stress")) {

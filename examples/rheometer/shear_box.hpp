@@ -26,6 +26,7 @@ struct options {
     /// an earlier calibration); 0: not given
     double contact_tau0 = 0, contact_mu = 0;
     double preshear = 0;  ///< --preshear: strain at the first rate before the first measured one
+    double spread = 0.1;  ///< --polydispersity: core radii uniform in rc (1 +- spread)
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
@@ -76,7 +77,7 @@ inline packing make_packing(const options& o, std::uint64_t seed) {
     const double d_mean = 2 * o.rc * outer_ratio;
     // grains on a simple-cubic lattice in a box expanded so that no two touch; the box is then
     // compressed to L while the suspension relaxes with a liquid of no strength
-    const double mean_cube = o.rc * o.rc * o.rc * (1 + 0.01);  // <c^3> of c uniform in rc (1 +- 0.1)
+    const double mean_cube = o.rc * o.rc * o.rc * (1 + o.spread * o.spread);  // <c^3> of c uniform in rc (1 +- spread)
     const double grain_volume = 4.0 / 3.0 * std::numbers::pi * mean_cube * std::pow(outer_ratio, 3);
     const int side = std::max(3, int(std::lround(o.edge * std::cbrt(o.packing / grain_volume) * d_mean)));
     // the edge that gives the packing with side^3 grains (close to --box diameters)
@@ -91,7 +92,7 @@ inline packing make_packing(const options& o, std::uint64_t seed) {
                 const double a = L0 / side;
                 const Eigen::Vector3d p((ix + 0.5 + 0.02 * (uni(rng) - 0.5)) * a, (iy + 0.5 + 0.02 * (uni(rng) - 0.5)) * a,
                                         (iz + 0.5 + 0.02 * (uni(rng) - 0.5)) * a);
-                grains.push_back({p, o.rc * (0.9 + 0.2 * uni(rng))});
+                grains.push_back({p, o.rc * (1 - o.spread + 2 * o.spread * uni(rng))});
             }
     const double h_min = 0.05 * o.rc;
     structure st;
