@@ -55,8 +55,10 @@ constexpr T scaling_radius(T r_harm) noexcept {
 /// ../shared/MODELS.md, docs/liquid_bridge.md).
 template <class T>
 WETDEM_ALWAYS_INLINE T mikami_fstar(T h_star, T v_star, T theta) noexcept {
-    const T l = std::log10(v_star);
-    const T a = T(-1.1) * std::pow(v_star, T(-0.53));
+    // one logarithm for both: log10 V* = ln V* / ln 10, V*^-0.53 = exp(-0.53 ln V*)
+    const T ln_v = std::log(v_star);
+    const T l = ln_v * T(0.43429448190325182765);
+    const T a = T(-1.1) * std::exp(T(-0.53) * ln_v);
     const T b = (T(-0.34) * l - T(0.96)) * theta * theta - T(0.019) * l + T(0.48);
     const T c = T(0.0042) * l + T(0.078);
     return std::exp(a * h_star + b) + c;
