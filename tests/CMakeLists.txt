@@ -68,7 +68,7 @@ if(WETDEM_BUILD_EXAMPLES)
             ${PROJECT_SOURCE_DIR}/examples/rheometer/recovery.py 1,2,3,4,5,6
             86.97713809805167 0.02430280379548741)
   set_tests_properties("cli: rheometer recovers the wanted Bingham parameters on packings its calibration did not see"
-    PROPERTIES PROCESSORS 2 TIMEOUT 1500)
+    PROPERTIES PROCESSORS 2 TIMEOUT 1500 COST 1000)
   add_test(NAME "cli: imbibition against the analytic Washburn solution"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_imbibition.py $<TARGET_FILE:imbibition>)
   add_test(NAME "cli: transfer_pair Figure 4 scenarios"
@@ -77,7 +77,7 @@ if(WETDEM_BUILD_EXAMPLES)
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_wet_box.py $<TARGET_FILE:wet_box> 1000000 200 1)
   add_test(NAME "cli: wet_box conservation (2 threads)"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_wet_box.py $<TARGET_FILE:wet_box> 50000 2000 2)
-  set_tests_properties("cli: wet_box conservation (2 threads)" PROPERTIES PROCESSORS 2
+  set_tests_properties("cli: wet_box conservation (2 threads)" PROPERTIES PROCESSORS 2 COST 900
     ENVIRONMENT "OMP_WAIT_POLICY=passive")
   add_test(NAME "cli: repose, wet heap steeper than dry"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_repose.py $<TARGET_FILE:repose>)
@@ -90,6 +90,10 @@ if(WETDEM_BUILD_EXAMPLES)
   add_test(NAME "cli: concrete_mixer power rises with the bridges, drops as the mix liquefies (Figure 12)"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_concrete_power.py $<TARGET_FILE:concrete_mixer>
       ${CMAKE_BINARY_DIR}/concrete-power-check)
+  # the longest tests first (a fresh clone has no timing history): the two-core ones cannot
+  # overlap anything, and the concrete mixer's 3-4 minutes should not be the run's tail
+  set_tests_properties("cli: concrete_mixer power rises with the bridges, drops as the mix liquefies (Figure 12)"
+    PROPERTIES COST 800)
   add_test(NAME "cli: mortar_mixer checkpoint and resume give the uninterrupted run"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mortar_resume.py $<TARGET_FILE:mortar_mixer>
       ${CMAKE_BINARY_DIR}/mortar-resume-check)
