@@ -155,9 +155,14 @@ struct bingham {
     double max_tangent_viscosity(double = 0.0) const noexcept { return mu_p + m * tau0; }
     /// The unregularised Bingham stress tau0 + mu_p gammadot (gammadot > 0), the limit m -> inf.
     double bingham_stress(double gammadot) const noexcept { return tau0 + mu_p * gammadot; }
+    /// Without validation, for a kernel whose numbers were validated where they came from (the
+    /// scene's table of laws, built by from_si).
+    static WETDEM_ALWAYS_INLINE bingham unchecked(double tau0, double mu_p, double m) noexcept {
+        return bingham(tau0, mu_p, m);
+    }
 
 private:
-    bingham(double t, double mu, double mm) : tau0(t), mu_p(mu), m(mm) {}
+    bingham(double t, double mu, double mm) noexcept : tau0(t), mu_p(mu), m(mm) {}
 };
 
 /// Herschel-Bulkley fluid, regularised: tau = sign(g) [tau0 (1 - exp(-m |g|)) + K p(|g|)], with

@@ -2053,27 +2053,20 @@ private:
         else b.template evaluate<false>(suspension_m_, suspension_h_min_);
         auto* f = store_.template data<field::force>();
         [[maybe_unused]] auto* tq = rotating ? store_.template data<field::torque>() : nullptr;
-        [[maybe_unused]] double vir[3][3] = {};  // this batch's virial, summed here (no aliasing with f)
+        // this batch's virial, summed in a local (no aliasing with f) and added once
+        [[maybe_unused]] Eigen::Matrix3d vir = Eigen::Matrix3d::Zero();
         for (int q = 0; q < b.n; ++q) {
             const vec3<double> F(b.f[0][q], b.f[1][q], b.f[2][q]);
             partner_share c{b.j[q], -F.template cast<real>(), vec3<real>::Zero(), 0, 1};
             f[b.i[q]] += F.template cast<real>();
-            if constexpr (periodic) {
-                const double dq[3] = {-b.dx[q], -b.dy[q], -b.dz[q]};
-                for (int a = 0; a < 3; ++a)
-                    for (int e = 0; e < 3; ++e) vir[a][e] += dq[a] * F[e];
-            }
+            if constexpr (periodic) add_virial(vir, vec3<double>(-b.dx[q], -b.dy[q], -b.dz[q]), F);
             if constexpr (rotating) {
                 tq[b.i[q]] += vec3<real>(real(b.ti[0][q]), real(b.ti[1][q]), real(b.ti[2][q]));
                 c.tau = vec3<real>(real(b.tj[0][q]), real(b.tj[1][q]), real(b.tj[2][q]));
             }
             to_partner(c);
         }
-        if constexpr (periodic) {
-            Eigen::Matrix3d& w = virial_threads_[std::size_t(thread_id())].value;
-            for (int a = 0; a < 3; ++a)
-                for (int e = 0; e < 3; ++e) w(a, e) += vir[a][e];
-        }
+        if constexpr (periodic) virial_threads_[std::size_t(thread_id())].value += vir;
         b.n = 0;
     }
     /// Eq. (4) between a suspension particle and an analytic wall its outer sphere overlaps: the

@@ -2,14 +2,14 @@
 // the dry law. The bridge pass gathers up to B pairs of suspension particles whose outer spheres
 // overlap (centre difference, relative velocity, spins, radii, core radii, coordination and the
 // pair's Bingham parameters transposed into lanes), evaluates them in one loop that the compiler
-// vectorises, and scatters forces and torques. The loop is eq. (4) exactly as
-// contact::suspension::layer_force and shear_force write it (contact/bingham.hpp), per lane;
-// its exponential is the branch-free one there (detail::exp_neg), so nothing in it calls libm
-// but sqrt. Always double: the suspension law is evaluated in double at any scene precision.
+// vectorises, and scatters forces and torques. Per lane the loop calls
+// contact::suspension::layer_force or shear_force (contact/bingham.hpp) with the pair's Bingham
+// law; their exponential is the branch-free one there (detail::exp_neg), so nothing in it calls
+// libm but sqrt. Always double: the suspension law is evaluated in double at any scene precision.
 #pragma once
 
 #include <cstdint>
-#include <numbers>
+#include <cmath>
 
 #include "../config.hpp"
 #include "../contact/bingham.hpp"
@@ -34,9 +34,8 @@ struct suspension_batch {
 
     /// Every lane: normal n = d/|d|, contact-point velocity v_rel (+ w_i x r_i n + w_j x r_j n),
     /// phi = (c_i^3 + c_j^3) / (r_i^3 + r_j^3), r = 2 r_i r_j / (r_i + r_j), h = max(films -
-    /// overlap, h_min), and F = -(4 pi r^2 / (phi k)) eta(gammadot) / h * v, eta = tau0 m
-    /// (1 - e^(-m gammadot)) / (m gammadot) + mu_p the secant viscosity, gammadot = |v| / h, v
-    /// the whole relative velocity (`Layer`, film_contact::layer) or its tangential part.
+    /// overlap, h_min), and eq. (4) on v: layer_force (`Layer`, film_contact::layer: the whole
+    /// relative velocity) or shear_force (its tangential part).
     template <bool Layer>
     void evaluate(double m, double h_min) noexcept {
         const int cnt = n;
@@ -54,11 +53,9 @@ struct suspension_batch {
             const double phi = (ci[q] * ci[q] * ci[q] + cj[q] * cj[q] * cj[q]) / (a * a * a + b * b * b);
             const double rr = contact::suspension::rumpf_radius(a, b);
             const double h = contact::suspension::layer_thickness((a - ci[q]) + (b - cj[q]), overlap, h_min);
-            if constexpr (!Layer) v = contact::suspension::tangential_velocity(nrm, v);
-            const double g = std::sqrt(norm2(v)) / h;
-            const double eta = tau0[q] * m * contact::suspension::detail::one_minus_exp_over_x(m * g) + mu_p[q];
-            const double c = contact::suspension::rumpf_area(rr, phi, k[q]) * eta / h;
-            const vec3<double> F = -c * v;
+            const auto law = contact::suspension::bingham::unchecked(tau0[q], mu_p[q], m);
+            const vec3<double> F = Layer ? contact::suspension::layer_force(law, v, rr, h, phi, k[q]).force
+                                         : contact::suspension::shear_force(law, nrm, v, rr, h, phi, k[q]).force;
             f[0][q] = F[0];
             f[1][q] = F[1];
             f[2][q] = F[2];
