@@ -62,13 +62,13 @@ if(WETDEM_BUILD_EXAMPLES)
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bridge.py $<TARGET_FILE:bridge>)
   add_test(NAME "cli: rheometer box shears homogeneously at the imposed rates (Lees-Edwards)"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_rheometer_box.py $<TARGET_FILE:rheometer>)
-  # contacts calibrated on packings 1001-1006 (docs/rheometer.md); packings 1-6 are new to them
+  # contacts calibrated on packings 1001-1012 (docs/rheometer.md); packings 1-6 are new to them
   add_test(NAME "cli: rheometer recovers the wanted Bingham parameters on packings its calibration did not see"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_rheometer_recovery.py $<TARGET_FILE:rheometer>
             ${PROJECT_SOURCE_DIR}/examples/rheometer/recovery.py 1,2,3,4,5,6
-            86.97713809805167 0.02430280379548741)
+            82.22482768809442 0.0754128866544155)
   set_tests_properties("cli: rheometer recovers the wanted Bingham parameters on packings its calibration did not see"
-    PROPERTIES PROCESSORS 2 TIMEOUT 1500 COST 1000)
+    PROPERTIES PROCESSORS 2 TIMEOUT 900 COST 1000)
   add_test(NAME "cli: imbibition against the analytic Washburn solution"
     COMMAND ${WETDEM_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_imbibition.py $<TARGET_FILE:imbibition>)
   add_test(NAME "cli: transfer_pair Figure 4 scenarios"

@@ -79,6 +79,10 @@ const char* help = R"(usage: rheometer [options]          (SI units)
   --preshear P            box only: strain P at the first rate before the first measured one
                           (default 0), so that the flowing structure forms first
   --polydispersity P      box only: core radii uniform in core-radius (1 +- P) (default 0.1)
+  --strains LIST          box only: the strain of each rate, comma-separated (overrides --strain;
+                          the second half of each is measured)
+  --time-step-safety S    box only: the step as a fraction S in (0, 1) of the packing's viscous
+                          bound (Gershgorin over the contacts at rest; default 0.3)
   --films elastic|layer   box only: how two suspension particles meet (wet_contact::film_contact):
                           elastic (default) the dry law on the outer spheres and eq. (4) on the
                           slip; layer the dry law on the cores and eq. (4) on the whole relative
@@ -98,7 +102,8 @@ yield term has not reached tau0 at the contacts, m gammadot_c < 4), yield_stress
 interior's turning with the Reiner-Riwlin relation of a Bingham fluid), wanted_yield_stress, wanted_plastic_viscosity, yield_stress_error and
 plastic_viscosity_error (relative), contact_yield_stress, contact_plastic_viscosity,
 F_tau, F_mu, mean_d_over_h, packing, coordination, particles, steps, dt,
-particle_steps_per_second; the box adds box (edge, m), calibrated, calibration_yield_factor and
+particle_steps_per_second; the box adds strains (per rate), box (edge, m), time_step_safety,
+calibrated, calibration_yield_factor and
 calibration_viscosity_factor (a, b), calibration_yield_stress, calibration_plastic_viscosity and
 calibration_shear_stress (the last calibration run's fit and points; NaN and [] without one),
 contacts_given, calibration_runs, and per calibration run calibration_contact_yield_stress,
@@ -310,7 +315,7 @@ int main(int argc, char** argv) try {
                              {"yield-stress", "plastic-viscosity", "rates", "strain", "core-radius", "gap", "inner-radius",
                               "height", "packing", "density", "youngs", "regularisation", "threads", "seed", "turn", "cell",
                               "box", "restitution", "films", "calibration-runs",
-                              "contact-yield-stress", "contact-plastic-viscosity", "preshear", "polydispersity"},
+                              "contact-yield-stress", "contact-plastic-viscosity", "preshear", "polydispersity", "time-step-safety", "strains"},
                              {"no-compensation", "verbose", "calibrate"});
     const bool verbose = args.has("verbose");
     const std::string turning = args.text("turn", "outer");
@@ -344,6 +349,14 @@ int main(int argc, char** argv) try {
         if (o.calibration_runs < 1) args.fail("--calibration-runs expects at least 1");
         o.preshear = check::non_negative("preshear", args.number("preshear", 0.0));
         o.spread = args.number("polydispersity", 0.1);
+        if (args.has("strains")) {
+            o.strains = parse_list(args.text("strains", ""));
+            if (o.strains.size() != rates.size())
+                args.fail("--strains expects one strain per rate: " + std::to_string(o.strains.size()) + " for " +
+                          std::to_string(rates.size()) + " rates");
+            for (double q : o.strains) check::positive("strains", q);
+        }
+        o.step_safety = check::open_interval("time-step-safety", args.number("time-step-safety", 0.3), 0.0, 1.0, "(0, 1)");
         if (!(o.spread >= 0 && o.spread < 0.5)) args.fail("--polydispersity expects a number in [0, 0.5), got " + std::to_string(o.spread));
         if (args.has("contact-yield-stress") != args.has("contact-plastic-viscosity"))
             args.fail("--contact-yield-stress and --contact-plastic-viscosity go together");

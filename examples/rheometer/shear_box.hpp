@@ -27,6 +27,9 @@ struct options {
     double contact_tau0 = 0, contact_mu = 0;
     double preshear = 0;  ///< --preshear: strain at the first rate before the first measured one
     double spread = 0.1;  ///< --polydispersity: core radii uniform in rc (1 +- spread)
+    /// --strains: the strain of each rate (the second half measured); empty: strain at every rate
+    std::vector<double> strains{};
+    double step_safety = 0.3;  ///< --time-step-safety: fraction of the packing's viscous step bound
 };
 
 /// The suspension in the box [0, L)^3 with paste (tau0, mu_p) at the contacts.
@@ -138,7 +141,7 @@ inline flow_curve shear(const options& o, const packing& pk, double tau0_c, doub
     const structure& st = pk.st;
     const auto [f_tau, f_mu] = isotropic_spinning_factors(o.layer);
     // the viscous step bound of this packing (main.cpp: Gershgorin over the contacts at rest)
-    const double dt_viscous = 0.3 * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
+    const double dt_viscous = o.step_safety * 2.0 / (7.0 * st.max_damping_rate * (mu_c + m_reg * tau0_c));
     box_scene s;
     build(s, L, grains, tau0_c, mu_c, m_reg, o.density, o.youngs, o.rc, o.rates.front(), o.restitution, o.layer);
     s.set_time_step(std::min(0.5 * dt_elastic, dt_viscous) * u::seconds, time_step_check::allow_unstable);
@@ -165,11 +168,12 @@ inline flow_curve shear(const options& o, const packing& pk, double tau0_c, doub
         std::cerr << "pre-shear: strain " << o.preshear << " at " << rate << " 1/s, d/h " << ps.mean_dh << ", k " << ps.mean_k
                   << "\n";
     }
-    for (double rate : o.rates) {
+    for (std::size_t q = 0; q < o.rates.size(); ++q) {
+        const double rate = o.rates[q], strain = o.strains.empty() ? o.strain : o.strains[q];
         s.set_shear_rate(rate * u::per_second);
         add_affine_shear(s, rate - previous);
         previous = rate;
-        const std::size_t n = std::size_t(o.strain / rate / dt);
+        const std::size_t n = std::size_t(strain / rate / dt);
         s.run(n / 2);
         // samples of the stress and of the velocity profile's slope over the second half; the
         // error of the mean from the scatter of ten block means
@@ -350,6 +354,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
     examples::json_object out;
     out.add("cell", "lees-edwards")
         .add("rates", o.rates)
+        .add("strains", o.strains.empty() ? std::vector<double>(o.rates.size(), o.strain) : o.strains)
         .add("shear_rate", point_gd)
         .add("shear_stress", point_tau)
         .add("shear_stress_error", point_err)
@@ -358,6 +363,7 @@ inline int run(const options& o, std::chrono::steady_clock::time_point t_start) 
         .add("creeping_rates", creeping);
     add_bingham(out, {tau_fit, mu_fit, o.tau0, o.mu_p, o.compensate && !given, tau0_c, mu_c, F_tau, F_mu, f_tau, f_mu, st, m_reg});
     out.add("box", L)
+        .add("time_step_safety", o.step_safety)
         .add("calibrated", o.calibrate)
         .add("contacts_given", given)
         .add("calibration_yield_factor", a)
