@@ -52,6 +52,22 @@ void bridge_law(benchmark::State& st) {
 }
 BENCHMARK(bridge_law)->Name("bridge/law/mikami");
 
+/// The same as the bridge pass evaluates it: holds() (Lian's rupture test without a cube root),
+/// then holding_force() (no second rupture test).
+void bridge_law_holding(benchmark::State& st) {
+    const auto b = contact::bridge::liquid_bridge::from_si(0.0728, 0.1);
+    double gap = 0, sum = 0;
+    for (auto _ : st) {
+        const double v = 1e-10 * (1.0 + 1e3 * gap);  // volume varies: no hoisting
+        if (b.holds(1e-3, 1.2e-3, gap, v)) sum += b.holding_force(1e-3, 1.2e-3, gap, v);
+        gap = gap < 4e-4 ? gap + 1e-6 : 0.0;
+    }
+    benchmark::DoNotOptimize(sum);
+    st.counters["sec_per_contact"] =
+        benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(bridge_law_holding)->Name("bridge/law/mikami_holding");
+
 /// One Bingham suspension contact (eq. 4): shear rate, regularised stress, Rumpf force; on the
 /// tangential slip, or (Layer, film_contact::layer) on the whole relative velocity.
 template <bool Layer>

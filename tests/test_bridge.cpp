@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <wetdem/contact/liquid_bridge.hpp>
 
@@ -55,6 +56,36 @@ TEST_CASE("rupture: force vanishes at and beyond S_c, both rupture laws") {
     CHECK(rel(b::lian_rupture_distance(v, theta), lian) < 1e-14);
     CHECK(rel(b::willett_rupture_distance(r / 2, v, theta),
               (1 + theta / 2) * (std::cbrt(v) + 0.1 * std::cbrt(v) * std::cbrt(v) / r)) < 1e-14);
+}
+
+TEST_CASE("holds() is gap < rupture_distance() without the cube root, holding_force() is force() while it holds") {
+    // the scene's rupture test and force; away from a rounding tie they must agree exactly
+    std::uint64_t seed = 12345;
+    auto uniform = [&seed] {  // splitmix64 to [0, 1)
+        std::uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    int checked = 0;
+    for (auto rl : {b::rupture_law::lian, b::rupture_law::willett}) {
+        for (int n = 0; n < 20000; ++n) {
+            const double theta = 0.6 * uniform(), r1 = 1e-4 * std::pow(100.0, uniform()), r2 = 1e-4 * std::pow(100.0, uniform());
+            const double rh = r1 * r2 / (r1 + r2), big = 2 * rh, v = std::pow(10.0, -6 + 5 * uniform()) * big * big * big;
+            const auto lb = b::liquid_bridge::from_si(0.07, theta, b::force_law::mikami, rl);
+            const double sc = lb.rupture_distance(r1, r2, v), gap = sc * (2.2 * uniform() - 0.1);
+            const double sw = lb.rupture_distance_wall(r1, v);
+            if (std::abs(gap - sc) > 1e-12 * sc) {
+                CHECK(lb.holds(r1, r2, gap, v) == (gap < sc));
+                if (lb.holds(r1, r2, gap, v)) CHECK(rel(lb.holding_force(r1, r2, gap, v), lb.force(r1, r2, gap, v)) < 1e-14);
+                ++checked;
+            }
+            if (std::abs(gap - sw) > 1e-12 * sw) CHECK(lb.holds_wall(r1, gap, v) == (gap < sw));
+        }
+    }
+    CHECK(checked > 39000);
+    const auto lb = b::liquid_bridge::from_si(0.07, 0.2);
+    CHECK(lb.holding_force(1e-3, 1e-3, 0.0, 0.0) == 0);  // an empty bridge: no force, no NaN
 }
 
 TEST_CASE("empty bridges carry no force, float and double agree") {

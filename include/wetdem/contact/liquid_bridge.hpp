@@ -262,6 +262,31 @@ struct liquid_bridge {
         return rupture_of(harmonic_radius(r1), std::max(volume, T(0)));
     }
 
+    /// Whether a bridge of volume V holds at surface gap `gap`: gap < rupture_distance(r1, r2, V).
+    /// Lian's S_c = k V^(1/3) is tested as gap^3 < k^3 V, without the cube root (the same answer
+    /// but at a rounding tie).
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE bool holds(T r1, T r2, T gap, T volume) const noexcept {
+        return holds_of(harmonic_radius(r1, r2), gap, std::max(volume, T(0)));
+    }
+    /// Against a wall: r_harm = r1.
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE bool holds_wall(T r1, T gap, T volume) const noexcept {
+        return holds_of(harmonic_radius(r1), gap, std::max(volume, T(0)));
+    }
+
+    /// The force (N) of a bridge the caller knows holds (holds() is true): force() without its
+    /// rupture test (still 0 for V <= 0).
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE T holding_force(T r1, T r2, T gap, T volume) const noexcept {
+        return filled_force(harmonic_radius(r1, r2), gap, volume);
+    }
+    /// Against a wall: r_harm = r1.
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE T holding_force_wall(T r1, T gap, T volume) const noexcept {
+        return filled_force(harmonic_radius(r1), gap, volume);
+    }
+
     /// Attractive force magnitude (N) at surface gap `gap` (negative: overlap, holds the contact
     /// value); 0 for gap >= rupture distance or V <= 0.
     template <std::floating_point T>
@@ -314,19 +339,37 @@ private:
     }
 
     template <std::floating_point T>
-    WETDEM_ALWAYS_INLINE T force_of(T r_harm, T gap, T volume) const noexcept {
+    WETDEM_ALWAYS_INLINE bool holds_of(T r_harm, T gap, T volume) const noexcept {
+        if (rupture == rupture_law::lian) {  // gap < k V^(1/3), k = 1 + theta/2
+            const T k = T(1) + T(0.5) * T(contact_angle);
+            return gap < T(0) || gap * gap * gap < k * k * k * volume;
+        }
+        return gap < willett_rupture_distance(r_harm, volume, T(contact_angle));
+    }
+
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE T law_force(T r_harm, T gap, T volume) const noexcept {
         const T gamma = T(surface_tension), theta = T(contact_angle);
+        switch (law) {
+            case force_law::willett: return willett_force(r_harm, gap, volume, gamma, theta);
+            case force_law::willett_full: return willett_full_force(r_harm, gap, volume, gamma, theta);
+            default: return mikami_force(r_harm, gap, volume, gamma, theta);
+        }
+    }
+
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE T filled_force(T r_harm, T gap, T volume) const noexcept {
         // an empty bridge evaluates at a harmless volume and is then masked out (no branch on V)
         const bool filled = volume > T(0);
-        const T v = filled ? volume : T(1e-3) * r_harm * r_harm * r_harm;
-        T f;
-        switch (law) {
-            case force_law::willett: f = willett_force(r_harm, gap, v, gamma, theta); break;
-            case force_law::willett_full: f = willett_full_force(r_harm, gap, v, gamma, theta); break;
-            default: f = mikami_force(r_harm, gap, v, gamma, theta); break;
-        }
-        const bool attached = filled && gap < rupture_of(r_harm, v);
-        return attached ? f : T(0);
+        const T f = law_force(r_harm, gap, filled ? volume : T(1e-3) * r_harm * r_harm * r_harm);
+        return filled ? f : T(0);
+    }
+
+    template <std::floating_point T>
+    WETDEM_ALWAYS_INLINE T force_of(T r_harm, T gap, T volume) const noexcept {
+        // the rupture distance itself, so that the force is 0 at exactly rupture_distance()
+        const T f = filled_force(r_harm, gap, volume);
+        return gap < rupture_of(r_harm, std::max(volume, T(0))) ? f : T(0);
     }
 };
 

@@ -1650,12 +1650,12 @@ private:
                             b = 0;
                             continue;
                         }
-                        if (!(gap < bridge_.law.rupture_distance_wall(double(r[i]), v))) {
+                        if (!bridge_.law.holds_wall(double(r[i]), gap, v)) {
                             rupture();
                             continue;
                         }
                         if (forming) slot.forming.push_back({kind, std::uint32_t(wi), std::uint32_t(q), std::uint32_t(i)});
-                        const double F = rules.gamma(i) * bridge_.law.force_wall(double(r[i]), gap, v);
+                        const double F = rules.gamma(i) * bridge_.law.holding_force_wall(double(r[i]), gap, v);
                         const vec3<real> nrm = pose.normal(x[i]);
                         const vec3<real> fi = real(-F) * nrm;  // towards the wall
                         f[i] += fi;
@@ -1854,14 +1854,14 @@ private:
                     b = 0;
                     continue;
                 }
-                if (!(gap < bridge_.law.rupture_distance(double(r[i]), double(r[j]), v))) {
+                if (!bridge_.law.holds(double(r[i]), double(r[j]), gap, v)) {
                     rupture();
                     continue;
                 }
                 if (fresh) forming.push_back(std::uint32_t(k));
                 // gamma of the liquids at the contact: the mean of the two (a dry side has none)
                 const double g = L[i] > 0 && L[j] > 0 ? 0.5 * (rules.gamma(i) + rules.gamma(j)) : (L[i] > 0 ? rules.gamma(i) : rules.gamma(j));
-                const double F = g * bridge_.law.force(double(r[i]), double(r[j]), gap, v);
+                const double F = g * bridge_.law.holding_force(double(r[i]), double(r[j]), gap, v);
                 vec3<real> fij = real(F / dist) * d;  // on i, towards j
                 partner_share c{std::uint32_t(j), vec3<real>::Zero(), vec3<real>::Zero(), 1, 0};
                 if constexpr (lubricated) {
@@ -1962,7 +1962,7 @@ private:
                         continue;
                     }
                     slot.next.push_back({id[i], was ? held : -1.0, i});  // -1: forming, its liquid to take
-                    const double F = rules.gamma(i) * bridge_.law.force_wall(ri, gap, v);
+                    const double F = rules.gamma(i) * bridge_.law.holding_force_wall(ri, gap, v);
                     const Eigen::Vector3d fi = -F * found[best].normal.eigen();  // towards the wall
                     f[i] += vec3<real>(fi.cast<real>().eval());
                     fw -= fi;
