@@ -344,7 +344,7 @@ private:
             const T k = T(1) + T(0.5) * T(contact_angle);
             return gap < T(0) || gap * gap * gap < k * k * k * volume;
         }
-        return gap < willett_rupture_distance(r_harm, volume, T(contact_angle));
+        return gap < rupture_of(r_harm, volume);
     }
 
     template <std::floating_point T>
