@@ -814,6 +814,7 @@ private:
                       "scene: a wall or mesh-contact struct changed; add its new member to checkpoint_state()");
         ar(s.time_, s.steps_, s.rebuilds_, s.next_id_, s.prepared_, s.finish_deferred_);
         ar(s.reach_, s.growth_, s.box_lo_, s.box_hi_, s.mesh_reach_, s.rebuild_causes_, s.list_range_);
+        if constexpr (Archive::loading) s.forget_active_entries();  // made again from the loaded list
         ar(s.bridge_count_, s.coordination_, s.suspension_pairs_, s.held_);
         // every column, raw
         std::uint64_t n = s.store_.size();
@@ -1318,6 +1319,7 @@ private:
             if (pairs_.gap[k] > float(law::interaction_range)) pairs_.closed[k] = 0;
         reach_ = 0;
         growth_ = 0;
+        forget_active_entries();
         if constexpr (!search_type::every_step) {
             auto& x0 = col<field::reference_position>();
             const auto& x = col<field::position>();
@@ -2497,6 +2499,42 @@ private:
         }
     }
 
+    /// The list entries a thread's pair pass visits: those of its rows [lo, hi) whose gap at
+    /// the last build was at most `bound` (>= reach_, so no other entry can touch), in row
+    /// order, with their rows. Rows are gap-ordered, so each row contributes a prefix. Made
+    /// again when reach_ passes `bound` (set active_margin skins above it: a list's life sees a
+    /// few of these), when the rows change and after every list build (bound < 0).
+    struct active_entries {
+        std::vector<std::uint32_t> i, k;  ///< row and entry index, ascending in both
+        double bound = -1;
+        std::size_t lo = 0, hi = 0;
+    };
+    static constexpr double active_margin = 0.25;
+
+    active_entries& active_for(std::size_t slot, std::size_t lo, std::size_t hi) {
+        active_entries& a = active_[slot].value;
+        if (reach_ <= a.bound && a.lo == lo && a.hi == hi) return a;
+        const std::uint32_t* row = pairs_.topo.row.data();
+        const float* gap = pairs_.gap.data();
+        const double bound = search_type::every_step ? std::numeric_limits<double>::infinity()
+                                                     : reach_ + active_margin * search_.skin();
+        const float fb = float(bound);
+        a.i.clear();
+        a.k.clear();
+        for (std::size_t i = lo; i < hi; ++i)
+            for (auto k = row[i]; k < row[i + 1] && gap[k] <= fb; ++k) {
+                a.i.push_back(std::uint32_t(i));
+                a.k.push_back(k);
+            }
+        a.bound = bound;
+        a.lo = lo;
+        a.hi = hi;
+        return a;
+    }
+    void forget_active_entries() noexcept {
+        for (auto& a : active_) a.value.bound = -1;
+    }
+
     /// Share of a pair for a partner owned by another thread, applied after the barrier.
     struct cross_share {
         std::uint32_t j;
@@ -2519,6 +2557,7 @@ private:
                 for (auto& w : virial_threads_) w.value.setZero();
             }
         }
+        if (active_.size() < std::size_t(std::max(1, max_threads()))) active_.resize(std::size_t(std::max(1, max_threads())));
         if (!use_threads(n)) {
             if (batches_.empty()) batches_.emplace_back(std::make_unique<batch_type>());
             rows(0, n, n, *batches_[0], nullptr);
@@ -2616,46 +2655,43 @@ private:
             core = store_.template data<field::core_radius>();
             st = store_.template data<field::moisture_state>();
         }
-        const std::uint32_t* row = pairs_.topo.row.data();
         const std::uint32_t* partner = pairs_.topo.partner.data();
-        const float* gap = pairs_.gap.data();
         std::uint8_t* closed = pairs_.closed.data();
         [[maybe_unused]] const std::uint8_t* img = pairs_.topo.image.data();
         const bool uniform = materials_.size() == 1;
-        // rows are ordered by gap at build: past `reach` no pair can touch (or have touched)
-        const float reach = search_type::every_step ? std::numeric_limits<float>::max() : float(reach_);
+        // the entries that can touch, in row order (active_entries): one flat loop with no
+        // per-row exit (whose unpredictable trip count cost more than the pairs it skipped)
+        const active_entries& act = active_for(std::size_t(thread_id()), i0, i1);
+        const std::uint32_t* ai = act.i.data();
+        const std::uint32_t* ak = act.k.data();
+        const std::size_t q0 = 0, q1 = act.i.size();
         int n = 0;  // lanes filled; a local, not b.n, so that it stays in a register
-        for (std::size_t i = i0; i < i1; ++i) {
-            const vec3<real> xi = x[i];
-            const real ri = r[i];
-            const auto k1 = row[i + 1];
-            for (auto k = row[i]; k < k1; ++k) {
-                if (gap[k] > reach) break;
-                const std::uint32_t j = partner[k];
-                vec3<real> d = xi - x[j];
-                if constexpr (periodic) d -= image_shift_[img[k]];
-                real rs = ri + r[j];
-                if constexpr (Cores)
-                    if (suspension_pair_of(st, i, j)) rs = core[i] + core[j];
-                const real d2 = d.squaredNorm();
-                const bool touching = d2 < rs * rs;
-                b.i[n] = std::uint32_t(i);
-                b.j[n] = j;
-                b.k[n] = k;
-                b.dx[n] = d[0];
-                b.dy[n] = d[1];
-                b.dz[n] = d[2];
-                b.d2[n] = d2;
-                const std::uint8_t was = closed[k];
-                b.fresh[n] = touching && !was ? real(1) : real(0);
-                closed[k] = std::uint8_t(touching);
-                n += touching;
-                if (n == batch_type::size) {
-                    b.n = n;
-                    complete_lanes<Cores>(b, uniform);
-                    flush(b, uniform, own, cross);
-                    n = 0;
-                }
+        for (std::size_t q = q0; q < q1; ++q) {
+            const std::uint32_t i = ai[q], k = ak[q];
+            const std::uint32_t j = partner[k];
+            vec3<real> d = x[i] - x[j];
+            if constexpr (periodic) d -= image_shift_[img[k]];
+            real rs = r[i] + r[j];
+            if constexpr (Cores)
+                if (suspension_pair_of(st, i, j)) rs = core[i] + core[j];
+            const real d2 = d.squaredNorm();
+            const bool touching = d2 < rs * rs;
+            b.i[n] = i;
+            b.j[n] = j;
+            b.k[n] = k;
+            b.dx[n] = d[0];
+            b.dy[n] = d[1];
+            b.dz[n] = d[2];
+            b.d2[n] = d2;
+            const std::uint8_t was = closed[k];
+            b.fresh[n] = touching && !was ? real(1) : real(0);
+            closed[k] = std::uint8_t(touching);
+            n += touching;
+            if (n == batch_type::size) {
+                b.n = n;
+                complete_lanes<Cores>(b, uniform);
+                flush(b, uniform, own, cross);
+                n = 0;
             }
         }
         b.n = n;
@@ -2911,6 +2947,7 @@ private:
     Eigen::Vector3d box_lo_{Eigen::Vector3d::Zero()}, box_hi_{Eigen::Vector3d::Zero()};
     std::size_t sort_interval_ = 10;
     std::vector<std::unique_ptr<batch_type>> batches_;
+    std::vector<thread_slot<active_entries>> active_;  ///< per thread (active_for)
     std::vector<thread_slot<std::vector<cross_share>>> cross_;
     search_type search_{};
     Eigen::Vector3d gravity_{Eigen::Vector3d::Zero()};
