@@ -3,8 +3,12 @@
 // a false `if` clause).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "../config.hpp"
 
@@ -57,6 +61,49 @@ inline T parallel_max(std::size_t n, F&& f) {
         sum += v;
     }
     return sum != sum ? std::numeric_limits<T>::quiet_NaN() : worst;
+}
+
+/// The bit pattern of |v| as an unsigned integer: for v >= 0 ordered as the values, and every
+/// NaN above +inf. A max over these is an integer max, which the compiler vectorises (a
+/// floating-point max that must keep NaN is not), and it keeps a NaN.
+template <class T>
+WETDEM_ALWAYS_INLINE auto magnitude_bits(T v) noexcept {
+    using U = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+    static_assert(sizeof(T) == sizeof(U));
+    U b;
+    std::memcpy(&b, &v, sizeof(T));
+    return U(b & (std::numeric_limits<U>::max() >> 1));
+}
+/// The value magnitude_bits() came from (NaN for any NaN).
+template <class T, class U>
+WETDEM_ALWAYS_INLINE T from_magnitude_bits(U b) noexcept {
+    T v;
+    std::memcpy(&v, &b, sizeof(T));
+    return v;
+}
+
+/// max over the blocks [i0, i1) of [0, n) (each at most `block` long, in order) of
+/// f(i0, i1), a value >= 0 or NaN; NaN if any block gives NaN. Blocks let a loop run as a few
+/// short passes that each vectorise, with the data still in the first-level cache.
+template <class T, class F>
+inline T parallel_max_blocks(std::size_t n, std::size_t block, F&& f) {
+    const std::size_t nb = (n + block - 1) / block;
+    decltype(magnitude_bits(T(0))) worst = 0;
+#if defined(_OPENMP)
+    if (use_threads(n)) {
+#pragma omp parallel for schedule(static) reduction(max : worst)
+        for (std::size_t b = 0; b < nb; ++b) {
+            const auto v = magnitude_bits(f(b * block, std::min(n, (b + 1) * block)));
+            worst = v > worst ? v : worst;
+        }
+        return from_magnitude_bits<T>(worst);
+    }
+#endif
+    for (std::size_t b = 0; b < nb; ++b) {
+        const auto v = magnitude_bits(f(b * block, std::min(n, (b + 1) * block)));
+        worst = v > worst ? v : worst;
+    }
+    return from_magnitude_bits<T>(worst);
 }
 
 }  // namespace wetdem

@@ -33,30 +33,51 @@ struct translating {
 }  // namespace dof
 
 namespace detail {
-/// kick by hk, then drift by hd, then the hook, for every particle
+/// v += hk f/m, w += hk tau/I, x += hd v over [i0, i1), on unaliased arrays (so that it
+/// vectorises).
+template <class T, bool Rotating>
+WETDEM_ALWAYS_INLINE void kick_drift_range(std::size_t i0, std::size_t i1, T hk, T hd, vec3<T>* __restrict x,
+                                           vec3<T>* __restrict v, const vec3<T>* __restrict f,
+                                           const T* __restrict im, vec3<T>* __restrict w,
+                                           const vec3<T>* __restrict t, const T* __restrict ii) noexcept {
+    for (std::size_t i = i0; i < i1; ++i) {
+        const T a = hk * im[i];
+        for (int c = 0; c < 3; ++c) v[i][c] += a * f[i][c];
+        if constexpr (Rotating) {
+            const T b = hk * ii[i];
+            for (int c = 0; c < 3; ++c) w[i][c] += b * t[i][c];
+        }
+        for (int c = 0; c < 3; ++c) x[i][c] += hd * v[i][c];
+    }
+}
+
+/// kick by hk, then drift by hd, then the hook, for every particle; in blocks of 128 that
+/// each make one pass of the kick and drift, then one of the hook (both vectorise, and the
+/// block is still in cache for the second)
 template <class Store, class T, class Hook>
 T kick_drift(Store& s, T hk, T hd, Hook&& hook) {
     auto* x = s.template data<field::position>();
     auto* v = s.template data<field::velocity>();
     const auto* f = s.template data<field::force>();
     const auto* im = s.template data<field::inv_mass>();
-    if constexpr (Store::template has<field::angular_velocity>) {
-        auto* w = s.template data<field::angular_velocity>();
-        const auto* t = s.template data<field::torque>();
-        const auto* ii = s.template data<field::inv_inertia>();
-        return parallel_max<T>(s.size(), [=, &hook](std::size_t i) {
-            v[i] += (hk * im[i]) * f[i];
-            w[i] += (hk * ii[i]) * t[i];
-            x[i] += hd * v[i];
-            return hook(i);
-        });
-    } else {
-        return parallel_max<T>(s.size(), [=, &hook](std::size_t i) {
-            v[i] += (hk * im[i]) * f[i];
-            x[i] += hd * v[i];
-            return hook(i);
-        });
+    constexpr bool rotating = Store::template has<field::angular_velocity>;
+    vec3<T>* w = nullptr;
+    const vec3<T>* t = nullptr;
+    const T* ii = nullptr;
+    if constexpr (rotating) {
+        w = s.template data<field::angular_velocity>();
+        t = s.template data<field::torque>();
+        ii = s.template data<field::inv_inertia>();
     }
+    return parallel_max_blocks<T>(s.size(), 128, [=, &hook](std::size_t i0, std::size_t i1) {
+        kick_drift_range<T, rotating>(i0, i1, hk, hd, x, v, f, im, w, t, ii);
+        decltype(magnitude_bits(T(0))) most = 0;
+        for (std::size_t i = i0; i < i1; ++i) {
+            const auto b = magnitude_bits(T(hook(i)));
+            most = b > most ? b : most;
+        }
+        return from_magnitude_bits<T>(most);
+    });
 }
 
 template <class Store, class T>
