@@ -22,11 +22,13 @@
 #define WETDEM_RESTRICT __restrict__
 #define WETDEM_LIKELY(x) __builtin_expect(!!(x), 1)
 #define WETDEM_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#define WETDEM_PREFETCH(p, write) __builtin_prefetch((p), (write))
 #else
 #define WETDEM_ALWAYS_INLINE inline
 #define WETDEM_RESTRICT
 #define WETDEM_LIKELY(x) (x)
 #define WETDEM_UNLIKELY(x) (x)
+#define WETDEM_PREFETCH(p, write) ((void)(p))
 #endif
 
 namespace wetdem {

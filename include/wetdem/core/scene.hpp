@@ -2510,6 +2510,9 @@ private:
         std::size_t lo = 0, hi = 0;
     };
     static constexpr double active_margin = 0.25;
+    /// Scenes of at least this many particles prefetch the partners' lines in the pair pass
+    /// (pair_rows): below it the columns stay in cache and the prefetches only cost.
+    static constexpr std::size_t prefetch_min_particles = 32768;
 
     active_entries& active_for(std::size_t slot, std::size_t lo, std::size_t hi) {
         active_entries& a = active_[slot].value;
@@ -2632,8 +2635,9 @@ private:
     /// films are layers (film_contact::layer); a scene without suspensions compiles one kind.
     void rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
         if constexpr (suspensions)
-            if (core_contacts_) return pair_rows<true>(i0, i1, own, b, cross);
-        pair_rows<false>(i0, i1, own, b, cross);
+            if (core_contacts_) return pair_rows<true, false>(i0, i1, own, b, cross);
+        if (store_.size() >= prefetch_min_particles) return pair_rows<false, true>(i0, i1, own, b, cross);
+        pair_rows<false, false>(i0, i1, own, b, cross);
     }
     /// True where i and j are both suspension particles (their dry law sees the cores).
     bool suspension_pair_of(const std::uint8_t* st, std::size_t i, std::size_t j) const noexcept {
@@ -2645,7 +2649,11 @@ private:
     /// The compaction is branch-free (every entry writes its lane, the count advances only when
     /// it touches: the touching test is unpredictable); the rest of a lane is gathered once the
     /// batch is full, for touching pairs only. Partners at or beyond `own` go to `cross`.
-    template <bool Cores>
+    /// `Prefetch`: each active entry asks for its partner's velocity, angular velocity, force and
+    /// torque lines, which complete_lanes and flush use once the batch is full (settle100k: the
+    /// contact phase 8 % faster; settle10k, whose columns fit in cache: 6 % slower, hence
+    /// prefetch_min_particles).
+    template <bool Cores, bool Prefetch>
     void pair_rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
@@ -2666,6 +2674,14 @@ private:
         const std::uint32_t* ak = act.k.data();
         const std::size_t q0 = 0, q1 = act.i.size();
         int n = 0;  // lanes filled; a local, not b.n, so that it stays in a register
+        [[maybe_unused]] const auto* v = store_.template data<field::velocity>();
+        [[maybe_unused]] const auto* f = store_.template data<field::force>();
+        [[maybe_unused]] const vec3<real>* w = nullptr;
+        [[maybe_unused]] const vec3<real>* tq = nullptr;
+        if constexpr (rotating) {
+            w = store_.template data<field::angular_velocity>();
+            tq = store_.template data<field::torque>();
+        }
         for (std::size_t q = q0; q < q1; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
@@ -2676,6 +2692,14 @@ private:
                 if (suspension_pair_of(st, i, j)) rs = core[i] + core[j];
             const real d2 = d.squaredNorm();
             const bool touching = d2 < rs * rs;
+            if constexpr (Prefetch) {
+                WETDEM_PREFETCH(v + j, 0);
+                WETDEM_PREFETCH(f + j, 1);
+                if constexpr (rotating) {
+                    WETDEM_PREFETCH(w + j, 0);
+                    WETDEM_PREFETCH(tq + j, 1);
+                }
+            }
             b.i[n] = i;
             b.j[n] = j;
             b.k[n] = k;
@@ -2683,10 +2707,12 @@ private:
             b.dy[n] = d[1];
             b.dz[n] = d[2];
             b.d2[n] = d2;
-            const std::uint8_t was = closed[k];
-            b.fresh[n] = touching && !was ? real(1) : real(0);
-            closed[k] = std::uint8_t(touching);
-            n += touching;
+            // fresh = touching and not closed before, in integer arithmetic: `touching && !was`
+            // compiled to two branches on `was`, as unpredictable as the touching test
+            const unsigned t = unsigned(touching), fresh = t & (1u ^ unsigned(closed[k]));
+            b.fresh[n] = real(int(fresh));
+            closed[k] = std::uint8_t(t);
+            n += int(t);
             if (n == batch_type::size) {
                 b.n = n;
                 complete_lanes<Cores>(b, uniform);
