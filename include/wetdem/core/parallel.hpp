@@ -37,32 +37,6 @@ inline void parallel_for(std::size_t n, F&& f) {
     for (std::size_t i = 0; i < n; ++i) f(i);
 }
 
-/// max over i of f(i) (f returns a floating-point value >= 0, or NaN); NaN if any f(i) is NaN.
-/// A plain max and a running sum that a NaN poisons (a sum of values >= 0 overflows at worst to
-/// +inf, never to NaN): one register instead of an integer count, so that the loop keeps its
-/// pointers in registers.
-template <class T, class F>
-inline T parallel_max(std::size_t n, F&& f) {
-    T worst = T(0), sum = T(0);
-#if defined(_OPENMP)
-    if (use_threads(n)) {
-#pragma omp parallel for schedule(static) reduction(max : worst) reduction(+ : sum)
-        for (std::size_t i = 0; i < n; ++i) {
-            const T v = f(i);
-            worst = v > worst ? v : worst;
-            sum += v;
-        }
-        return sum != sum ? std::numeric_limits<T>::quiet_NaN() : worst;
-    }
-#endif
-    for (std::size_t i = 0; i < n; ++i) {
-        const T v = f(i);
-        worst = v > worst ? v : worst;
-        sum += v;
-    }
-    return sum != sum ? std::numeric_limits<T>::quiet_NaN() : worst;
-}
-
 /// The bit pattern of |v| as an unsigned integer: for v >= 0 ordered as the values, and every
 /// NaN above +inf. A max over these is an integer max, which the compiler vectorises (a
 /// floating-point max that must keep NaN is not), and it keeps a NaN.

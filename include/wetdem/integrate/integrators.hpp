@@ -36,10 +36,10 @@ namespace detail {
 /// v += hk f/m, w += hk tau/I, x += hd v over [i0, i1), on unaliased arrays (so that it
 /// vectorises).
 template <class T, bool Rotating>
-WETDEM_ALWAYS_INLINE void kick_drift_range(std::size_t i0, std::size_t i1, T hk, T hd, vec3<T>* __restrict x,
-                                           vec3<T>* __restrict v, const vec3<T>* __restrict f,
-                                           const T* __restrict im, vec3<T>* __restrict w,
-                                           const vec3<T>* __restrict t, const T* __restrict ii) noexcept {
+WETDEM_ALWAYS_INLINE void kick_drift_range(std::size_t i0, std::size_t i1, T hk, T hd, vec3<T>* WETDEM_RESTRICT x,
+                                           vec3<T>* WETDEM_RESTRICT v, const vec3<T>* WETDEM_RESTRICT f,
+                                           const T* WETDEM_RESTRICT im, vec3<T>* WETDEM_RESTRICT w,
+                                           const vec3<T>* WETDEM_RESTRICT t, const T* WETDEM_RESTRICT ii) noexcept {
     for (std::size_t i = i0; i < i1; ++i) {
         const T a = hk * im[i];
         for (int c = 0; c < 3; ++c) v[i][c] += a * f[i][c];
