@@ -403,45 +403,32 @@ TEST_CASE("bad state: particles behind a wall, deep initial overlaps, NaN during
 }
 
 TEST_CASE("parallel_max_blocks: the largest value of every block length, and NaN of either sign anywhere") {
+    // the blocks' maxima by max_over; the answer from std::max_element
+    auto blocks_of = [](const auto& values) {
+        using T = typename std::decay_t<decltype(values)>::value_type;
+        return [&values](std::size_t i0, std::size_t i1) { return max_over<T>(i0, i1, [&](std::size_t i) { return values[i]; }); };
+    };
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     for (const std::size_t n : {std::size_t(1), std::size_t(127), std::size_t(128), std::size_t(129), std::size_t(1000)}) {
         std::vector<double> v(n);
         for (auto& x : v) x = u01(rng) * u01(rng) * 1e-6;
         v[n / 2] = n > 2 ? 0.0 : v[n / 2];
-        auto block_max = [&](std::size_t i0, std::size_t i1) {
-            decltype(magnitude_bits(0.0)) most = 0;
-            for (std::size_t i = i0; i < i1; ++i) most = std::max(most, magnitude_bits(v[i]));
-            return from_magnitude_bits<double>(most);
-        };
         for (const std::size_t block : {std::size_t(1), std::size_t(7), std::size_t(128)}) {
-            CHECK(parallel_max_blocks<double>(n, block, block_max) == *std::max_element(v.begin(), v.end()));
+            CHECK(parallel_max_blocks<double>(n, block, blocks_of(v)) == *std::max_element(v.begin(), v.end()));
             auto w = v;
             w[n - 1] = std::numeric_limits<double>::infinity();
-            CHECK(parallel_max_blocks<double>(n, block, [&](std::size_t i0, std::size_t i1) {
-                      decltype(magnitude_bits(0.0)) most = 0;
-                      for (std::size_t i = i0; i < i1; ++i) most = std::max(most, magnitude_bits(w[i]));
-                      return from_magnitude_bits<double>(most);
-                  }) == std::numeric_limits<double>::infinity());
+            CHECK(parallel_max_blocks<double>(n, block, blocks_of(w)) == std::numeric_limits<double>::infinity());
             for (const double nan : {std::nan(""), -std::nan("")}) {
                 w = v;
                 w[(n * 3) / 4] = nan;
-                const double got = parallel_max_blocks<double>(n, block, [&](std::size_t i0, std::size_t i1) {
-                    decltype(magnitude_bits(0.0)) most = 0;
-                    for (std::size_t i = i0; i < i1; ++i) most = std::max(most, magnitude_bits(w[i]));
-                    return from_magnitude_bits<double>(most);
-                });
-                CHECK(std::isnan(got));
+                CHECK(std::isnan(parallel_max_blocks<double>(n, block, blocks_of(w))));
             }
         }
     }
     // float: the 32-bit pattern
     const std::vector<float> f = {1.5f, 3.25f, 0.0f, 2.0f};
-    CHECK(parallel_max_blocks<float>(f.size(), 3, [&](std::size_t i0, std::size_t i1) {
-              decltype(magnitude_bits(0.0f)) most = 0;
-              for (std::size_t i = i0; i < i1; ++i) most = std::max(most, magnitude_bits(f[i]));
-              return from_magnitude_bits<float>(most);
-          }) == 3.25f);
+    CHECK(parallel_max_blocks<float>(f.size(), 3, blocks_of(f)) == 3.25f);
 }
 
 TEST_CASE("a dry scene stores only the columns its policies need") {

@@ -56,6 +56,18 @@ WETDEM_ALWAYS_INLINE T from_magnitude_bits(U b) noexcept {
     return v;
 }
 
+/// max over i in [i0, i1) of g(i), each a value >= 0 or NaN (NaN if any is): an integer max
+/// of magnitude bits, which vectorises.
+template <class T, class G>
+WETDEM_ALWAYS_INLINE T max_over(std::size_t i0, std::size_t i1, G&& g) noexcept {
+    decltype(magnitude_bits(T(0))) most = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const auto b = magnitude_bits(T(g(i)));
+        most = b > most ? b : most;
+    }
+    return from_magnitude_bits<T>(most);
+}
+
 /// max over the blocks [i0, i1) of [0, n) (each at most `block` long, in order) of
 /// f(i0, i1), a value >= 0 or NaN; NaN if any block gives NaN. Blocks let a loop run as a few
 /// short passes that each vectorise, with the data still in the first-level cache.

@@ -1313,8 +1313,9 @@ private:
         }
         order_rows_by_gap(fresh_);
         pairs_.adopt(fresh_);
-        // a contact that opened in this very step is open now: the pair loop stops before it
-        // (its gap exceeds the reach), so clear its flag here lest it resume an old history
+        // a contact that opened in this very step is open now: the pair pass need not visit it
+        // (its gap may exceed the active entries' bound), so clear its flag here lest it resume
+        // an old history
         for (std::size_t k = 0; k < pairs_.gap.size(); ++k)
             if (pairs_.gap[k] > float(law::interaction_range)) pairs_.closed[k] = 0;
         reach_ = 0;
@@ -2672,7 +2673,7 @@ private:
         const active_entries& act = active_for(std::size_t(thread_id()), i0, i1);
         const std::uint32_t* ai = act.i.data();
         const std::uint32_t* ak = act.k.data();
-        const std::size_t q0 = 0, q1 = act.i.size();
+        const std::size_t m = act.i.size();
         int n = 0;  // lanes filled; a local, not b.n, so that it stays in a register
         [[maybe_unused]] const auto* v = store_.template data<field::velocity>();
         [[maybe_unused]] const auto* f = store_.template data<field::force>();
@@ -2682,7 +2683,7 @@ private:
             w = store_.template data<field::angular_velocity>();
             tq = store_.template data<field::torque>();
         }
-        for (std::size_t q = q0; q < q1; ++q) {
+        for (std::size_t q = 0; q < m; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
             vec3<real> d = x[i] - x[j];

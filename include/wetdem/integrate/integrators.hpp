@@ -71,12 +71,7 @@ T kick_drift(Store& s, T hk, T hd, Hook&& hook) {
     }
     return parallel_max_blocks<T>(s.size(), 128, [=, &hook](std::size_t i0, std::size_t i1) {
         kick_drift_range<T, rotating>(i0, i1, hk, hd, x, v, f, im, w, t, ii);
-        decltype(magnitude_bits(T(0))) most = 0;
-        for (std::size_t i = i0; i < i1; ++i) {
-            const auto b = magnitude_bits(T(hook(i)));
-            most = b > most ? b : most;
-        }
-        return from_magnitude_bits<T>(most);
+        return max_over<T>(i0, i1, hook);
     });
 }
 
