@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <random>
 #include <set>
 #include <string>
@@ -429,6 +432,53 @@ TEST_CASE("parallel_max_blocks: the largest value of every block length, and NaN
     // float: the 32-bit pattern
     const std::vector<float> f = {1.5f, 3.25f, 0.0f, 2.0f};
     CHECK(parallel_max_blocks<float>(f.size(), 3, blocks_of(f)) == 3.25f);
+}
+
+/// The VmFlags of the mapping that holds address p, from the kernel's /proc/self/smaps ("" if
+/// not found or not readable).
+static std::string vm_flags_of(const void* p) {
+    std::ifstream smaps("/proc/self/smaps");
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    std::string line;
+    bool inside = false;
+    while (std::getline(smaps, line)) {
+        unsigned long long lo = 0, hi = 0;
+        if (std::sscanf(line.c_str(), "%llx-%llx ", &lo, &hi) == 2 && line.find(':') > line.find(' ')) {
+            inside = a >= lo && a < hi;
+        } else if (inside && line.rfind("VmFlags:", 0) == 0) {
+            return line.substr(8) + " ";
+        }
+    }
+    return "";
+}
+
+TEST_CASE("column_allocator: large columns start on a 2 MiB boundary, advised onto huge pages, and keep their values through growth") {
+    using big_alloc = column_allocator<double>;
+    column_vector<double> big;
+    std::vector<double> reference;
+    for (int i = 0; i < 100000; ++i) {  // 800 kB, through every reallocation of the growth
+        big.push_back(std::sin(0.001 * i));
+        reference.push_back(std::sin(0.001 * i));
+    }
+    REQUIRE(big_alloc::is_huge(big.capacity()));
+    CHECK(reinterpret_cast<std::uintptr_t>(big.data()) % (std::size_t(2) << 20) == 0);
+    CHECK(std::equal(big.begin(), big.end(), reference.begin(), reference.end()));
+    column_vector<double> small(100, 1.0);
+    CHECK_FALSE(big_alloc::is_huge(small.capacity()));
+    // particle columns are column_vectors: 20 000 positions are 480 kB
+    particle_store<double, meta::type_list<field::position, field::radius>> store;
+    store.resize(20000);
+    CHECK(reinterpret_cast<std::uintptr_t>(store.data<field::position>()) % (std::size_t(2) << 20) == 0);
+#if defined(__linux__)
+    // the kernel's own record of the advice: "hg" in the mapping's VmFlags
+    const std::string flags = vm_flags_of(big.data());
+    if (flags.empty()) {
+        MESSAGE("/proc/self/smaps not readable: the huge-page advice is not checked");
+    } else {
+        CHECK(flags.find(" hg ") != std::string::npos);
+        CHECK(vm_flags_of(store.data<field::position>()).find(" hg ") != std::string::npos);
+    }
+#endif
 }
 
 TEST_CASE("a dry scene stores only the columns its policies need") {

@@ -68,28 +68,37 @@ WETDEM_ALWAYS_INLINE T max_over(std::size_t i0, std::size_t i1, G&& g) noexcept 
     return from_magnitude_bits<T>(most);
 }
 
+/// max over the blocks [b0, b1) (block b is [b * block, min(n, (b + 1) * block))) of f(i0, i1):
+/// the one loop of parallel_max_blocks' serial and threaded paths, on a local copy of f.
+template <class T, class F>
+T max_blocks(std::size_t n, std::size_t block, std::size_t b0, std::size_t b1, F g) {
+    decltype(magnitude_bits(T(0))) worst = 0;
+    for (std::size_t b = b0; b < b1; ++b) {
+        const auto v = magnitude_bits(g(b * block, std::min(n, (b + 1) * block)));
+        worst = v > worst ? v : worst;
+    }
+    return from_magnitude_bits<T>(worst);
+}
+
 /// max over the blocks [i0, i1) of [0, n) (each at most `block` long, in order) of
 /// f(i0, i1), a value >= 0 or NaN; NaN if any block gives NaN. Blocks let a loop run as a few
-/// short passes that each vectorise, with the data still in the first-level cache.
+/// short passes that each vectorise, with the data still in the first-level cache. With
+/// threads, thread t of k takes the blocks [nb t / k, nb (t + 1) / k).
 template <class T, class F>
-inline T parallel_max_blocks(std::size_t n, std::size_t block, F&& f) {
+inline T parallel_max_blocks(std::size_t n, std::size_t block, const F& f) {
     const std::size_t nb = (n + block - 1) / block;
-    decltype(magnitude_bits(T(0))) worst = 0;
 #if defined(_OPENMP)
     if (use_threads(n)) {
-#pragma omp parallel for schedule(static) reduction(max : worst)
-        for (std::size_t b = 0; b < nb; ++b) {
-            const auto v = magnitude_bits(f(b * block, std::min(n, (b + 1) * block)));
-            worst = v > worst ? v : worst;
+        decltype(magnitude_bits(T(0))) worst = 0;
+#pragma omp parallel reduction(max : worst)
+        {
+            const std::size_t k = std::size_t(num_threads()), t = std::size_t(thread_id());
+            worst = magnitude_bits(max_blocks<T>(n, block, nb * t / k, nb * (t + 1) / k, f));
         }
         return from_magnitude_bits<T>(worst);
     }
 #endif
-    for (std::size_t b = 0; b < nb; ++b) {
-        const auto v = magnitude_bits(f(b * block, std::min(n, (b + 1) * block)));
-        worst = v > worst ? v : worst;
-    }
-    return from_magnitude_bits<T>(worst);
+    return max_blocks<T>(n, block, 0, nb, f);
 }
 
 }  // namespace wetdem

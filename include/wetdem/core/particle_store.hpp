@@ -1,5 +1,6 @@
-// Particle storage as structure of arrays: one contiguous std::vector per field. Vector fields
-// are packed xyz triples (one cache line holds a neighbour's whole position).
+// Particle storage as structure of arrays: one contiguous std::vector per field (on
+// column_allocator: large columns on huge pages). Vector fields are packed xyz triples (one
+// cache line holds a neighbour's whole position).
 #pragma once
 
 #include <cstddef>
@@ -9,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "column_allocator.hpp"
 #include "fields.hpp"
 #include "type_list.hpp"
 
@@ -33,12 +35,12 @@ public:
     bool empty() const noexcept { return n_ == 0; }
 
     template <class F>
-    std::vector<value_type<F>>& column() noexcept {
+    column_vector<value_type<F>>& column() noexcept {
         static_assert(has<F>, "this scene does not store the requested field");
         return std::get<meta::index_of<F, Fields...>::value>(cols_);
     }
     template <class F>
-    const std::vector<value_type<F>>& column() const noexcept {
+    const column_vector<value_type<F>>& column() const noexcept {
         static_assert(has<F>, "this scene does not store the requested field");
         return std::get<meta::index_of<F, Fields...>::value>(cols_);
     }
@@ -100,12 +102,12 @@ private:
     template <class F>
     void gather_one(const std::vector<std::uint32_t>& order) {
         auto& c = column<F>();
-        std::vector<value_type<F>> out(order.size());
+        column_vector<value_type<F>> out(order.size());
         for (std::size_t i = 0; i < order.size(); ++i) out[i] = c[order[i]];
         c.swap(out);
     }
 
-    std::tuple<std::vector<typename Fields::template type<T>>...> cols_;
+    std::tuple<column_vector<typename Fields::template type<T>>...> cols_;
     std::size_t n_ = 0;
 };
 

@@ -508,6 +508,8 @@ public:
         // advance, reset the force to gravity and measure the displacement since the last build
         // in one pass over the particles
         auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;
+        if constexpr (rotating) tq = store_.template data<field::torque>();
         const auto* m = store_.template data<field::mass>();
         const vec3<real> g = gravity_.cast<real>();
         real moved2 = 0;
@@ -530,24 +532,24 @@ public:
             const auto* x0 = store_.template data<field::reference_position>();
             const auto* r = store_.template data<field::radius>();
             const auto* r0 = store_.template data<field::reference_radius>();
-            moved2 = integrator::advance(store_, dt, [=, this](std::size_t i) {
+            moved2 = integrator::advance(store_, dt, [=](std::size_t i) {
                 f[i] = m[i] * g;
-                if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
+                if constexpr (rotating) tq[i].setZero();
                 const real d = peculiar(x[i], x0[i]).norm() + std::max(real(0), r[i] - r0[i]);
                 return d * d;
             }, deferred);
         } else if constexpr (store_type::template has<field::reference_position>) {
             const auto* x = store_.template data<field::position>();
             const auto* x0 = store_.template data<field::reference_position>();
-            moved2 = integrator::advance(store_, dt, [=, this](std::size_t i) {
+            moved2 = integrator::advance(store_, dt, [=](std::size_t i) {
                 f[i] = m[i] * g;
-                if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
+                if constexpr (rotating) tq[i].setZero();
                 return peculiar(x[i], x0[i]).squaredNorm();
             }, deferred);
         } else {
-            integrator::advance(store_, dt, [=, this](std::size_t i) {
+            integrator::advance(store_, dt, [=](std::size_t i) {
                 f[i] = m[i] * g;
-                if constexpr (rotating) store_.template data<field::torque>()[i].setZero();
+                if constexpr (rotating) tq[i].setZero();
                 return real(0);
             }, deferred);
         }

@@ -53,7 +53,7 @@ WETDEM_ALWAYS_INLINE void kick_drift_range(std::size_t i0, std::size_t i1, T hk,
 
 /// kick by hk, then drift by hd, then the hook, for every particle; in blocks of 128 that
 /// each make one pass of the kick and drift, then one of the hook (both vectorise, and the
-/// block is still in cache for the second)
+/// block is still in cache for the second). The hook is copied (parallel_max_blocks).
 template <class Store, class T, class Hook>
 T kick_drift(Store& s, T hk, T hd, Hook&& hook) {
     auto* x = s.template data<field::position>();
@@ -69,7 +69,7 @@ T kick_drift(Store& s, T hk, T hd, Hook&& hook) {
         t = s.template data<field::torque>();
         ii = s.template data<field::inv_inertia>();
     }
-    return parallel_max_blocks<T>(s.size(), 128, [=, &hook](std::size_t i0, std::size_t i1) {
+    return parallel_max_blocks<T>(s.size(), 128, [=](std::size_t i0, std::size_t i1) {
         kick_drift_range<T, rotating>(i0, i1, hk, hd, x, v, f, im, w, t, ii);
         return max_over<T>(i0, i1, hook);
     });
