@@ -524,8 +524,8 @@ private:
         }
     }
     /// Moves quanta from a to b with the momentum they carry (at a's velocity).
-    template <class V>
-    void move(std::vector<quanta>& q, std::size_t a, std::size_t b, quanta moved, const V& v) {
+    template <class Q, class V>
+    void move(Q& q, std::size_t a, std::size_t b, quanta moved, const V& v) {
         double dm = 0;
         for (std::size_t c = 0; c < K; ++c) {
             q[a][c] -= moved[c];
