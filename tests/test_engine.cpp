@@ -461,14 +461,14 @@ TEST_CASE("column_allocator: large columns start on a 2 MiB boundary, advised on
         reference.push_back(std::sin(0.001 * i));
     }
     REQUIRE(big_alloc::is_huge(big.capacity()));
-    CHECK(reinterpret_cast<std::uintptr_t>(big.data()) % (std::size_t(2) << 20) == 0);
+    CHECK(reinterpret_cast<std::uintptr_t>(big.data()) % big_alloc::huge_page == 0);
     CHECK(std::equal(big.begin(), big.end(), reference.begin(), reference.end()));
     column_vector<double> small(100, 1.0);
     CHECK_FALSE(big_alloc::is_huge(small.capacity()));
     // particle columns are column_vectors: 20 000 positions are 480 kB
     particle_store<double, meta::type_list<field::position, field::radius>> store;
     store.resize(20000);
-    CHECK(reinterpret_cast<std::uintptr_t>(store.data<field::position>()) % (std::size_t(2) << 20) == 0);
+    CHECK(reinterpret_cast<std::uintptr_t>(store.data<field::position>()) % big_alloc::huge_page == 0);
 #if defined(__linux__)
     // the kernel's own record of the advice: "hg" in the mapping's VmFlags
     const std::string flags = vm_flags_of(big.data());

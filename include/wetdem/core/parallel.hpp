@@ -68,8 +68,8 @@ WETDEM_ALWAYS_INLINE T max_over(std::size_t i0, std::size_t i1, G&& g) noexcept 
     return from_magnitude_bits<T>(most);
 }
 
-/// max over the blocks [b0, b1) (block b is [b * block, min(n, (b + 1) * block))) of f(i0, i1):
-/// the one loop of parallel_max_blocks' serial and threaded paths, on a local copy of f.
+/// max over the blocks [b0, b1) (block b is [b * block, min(n, (b + 1) * block))) of g(i0, i1):
+/// the one loop of parallel_max_blocks' serial and threaded paths, g a local copy of its f.
 template <class T, class F>
 T max_blocks(std::size_t n, std::size_t block, std::size_t b0, std::size_t b1, F g) {
     decltype(magnitude_bits(T(0))) worst = 0;
