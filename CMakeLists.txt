@@ -4,7 +4,7 @@ project(wetdem VERSION 0.1.0 DESCRIPTION "Header-only policy-based DEM for wet m
 option(WETDEM_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(WETDEM_BUILD_BENCH "Build the Google Benchmark micro and scene benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(WETDEM_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
-option(WETDEM_USE_OPENMP "Link OpenMP so that the loops run on several threads" ON)
+option(WETDEM_USE_OPENMP "Link OpenMP for its thread-count default (OMP_NUM_THREADS); the passes run on wetdem's own thread team either way" ON)
 option(WETDEM_WERROR "Treat warnings as errors in the project's own targets" OFF)
 
 if(PROJECT_IS_TOP_LEVEL)
@@ -22,6 +22,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.70 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 if(WETDEM_USE_OPENMP)
   find_package(OpenMP COMPONENTS CXX)
 endif()
@@ -33,7 +34,7 @@ target_compile_features(wetdem INTERFACE cxx_std_20)
 target_include_directories(wetdem INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(wetdem INTERFACE Eigen3::Eigen Boost::headers)
+target_link_libraries(wetdem INTERFACE Eigen3::Eigen Boost::headers Threads::Threads)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(wetdem INTERFACE OpenMP::OpenMP_CXX)
   set(WETDEM_WITH_OPENMP ON)

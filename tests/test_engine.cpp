@@ -3,13 +3,17 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 #include <wetdem/wetdem.hpp>
@@ -432,6 +436,80 @@ TEST_CASE("parallel_max_blocks: the largest value of every block length, and NaN
     // float: the 32-bit pattern
     const std::vector<float> f = {1.5f, 3.25f, 0.0f, 2.0f};
     CHECK(parallel_max_blocks<float>(f.size(), 3, blocks_of(f)) == 3.25f);
+}
+
+TEST_CASE("thread_team: every thread once per pass, a barrier no thread passes early, nested passes, exceptions, waking sleepers") {
+    thread_team team(3);
+    REQUIRE(team.size() == 3);
+    const auto caller = std::this_thread::get_id();
+    // each id once, the caller's thread as id 0, k = 3
+    std::vector<int> seen(3, 0);
+    bool caller_is_0 = false, k_is_3 = true;
+    team.run([&](unsigned id, unsigned k) {
+        seen[id] += 1;
+        k_is_3 = k_is_3 && k == 3;
+        if (id == 0) caller_is_0 = std::this_thread::get_id() == caller;
+    });
+    CHECK(seen == std::vector<int>{1, 1, 1});
+    CHECK(caller_is_0);
+    CHECK(k_is_3);
+    // after the r-th barrier every thread has counted r + 1 times: 3 (r + 1) arrivals
+    std::atomic<int> arrivals{0}, early{0};
+    team.run([&](unsigned, unsigned k) {
+        for (int r = 0; r < 200; ++r) {
+            arrivals.fetch_add(1);
+            team.barrier();
+            if (arrivals.load() < int(k) * (r + 1)) early.fetch_add(1);
+            team.barrier();  // nobody counts the next round before all have checked this one
+        }
+    });
+    CHECK(arrivals.load() == 3 * 200);
+    CHECK(early.load() == 0);
+    // a pass inside a pass runs on its caller's thread alone
+    std::atomic<int> inner{0}, inner_k_not_1{0};
+    team.run([&](unsigned, unsigned) {
+        team.run([&](unsigned id, unsigned k) {
+            inner.fetch_add(1);
+            if (k != 1 || id != 0) inner_k_not_1.fetch_add(1);
+        });
+    });
+    CHECK(inner.load() == 3);
+    CHECK(inner_k_not_1.load() == 0);
+    // an exception on a worker reaches the caller; the team still works
+    CHECK_THROWS_AS(team.run([](unsigned id, unsigned) {
+        if (id == 2) throw std::runtime_error("thread 2");
+    }), std::runtime_error);
+    std::atomic<int> after{0};
+    team.run([&](unsigned, unsigned) { after.fetch_add(1); });
+    CHECK(after.load() == 3);
+    // workers that went to sleep (no pass for longer than spin_before_sleep) wake for the next
+    const auto keep = spin_before_sleep;
+    spin_before_sleep = std::chrono::microseconds(500);
+    team.run([](unsigned, unsigned) {});
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    std::atomic<int> woken{0};
+    team.run([&](unsigned, unsigned) { woken.fetch_add(1); });
+    CHECK(woken.load() == 3);
+    spin_before_sleep = keep;
+}
+
+TEST_CASE("parallel_for and parallel_max_blocks on three threads: every index once, the serial maximum") {
+    const std::size_t keep = parallel_min_particles;
+    parallel_min_particles = 0;
+    set_threads(3);
+    std::vector<int> hits(1001, 0);
+    parallel_for(hits.size(), [&](std::size_t i) { hits[i] += 1; });
+    CHECK(std::all_of(hits.begin(), hits.end(), [](int h) { return h == 1; }));
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::vector<double> v(1001);
+    for (auto& x : v) x = u01(rng);
+    auto blocks = [&v](std::size_t i0, std::size_t i1) { return max_over<double>(i0, i1, [&](std::size_t i) { return v[i]; }); };
+    CHECK(parallel_max_blocks<double>(v.size(), 16, blocks) == *std::max_element(v.begin(), v.end()));
+    v[999] = std::nan("");
+    CHECK(std::isnan(parallel_max_blocks<double>(v.size(), 16, blocks)));
+    parallel_min_particles = keep;
+    set_threads(1);
 }
 
 /// The VmFlags of the mapping that holds address p, from the kernel's /proc/self/smaps ("" if

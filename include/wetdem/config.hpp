@@ -5,16 +5,12 @@
 #define WETDEM_VERSION_MINOR 1
 #define WETDEM_VERSION_PATCH 0
 
-// OpenMP pragmas that vanish (without -Wunknown-pragmas noise) when the
-// including project does not compile with OpenMP.
+// OpenMP, when the including project compiles with it, only gives the default thread count
+// (max_threads()); the passes run on wetdem's own thread team (core/thread_team.hpp).
 #include <cstddef>
 
 #if defined(_OPENMP)
 #include <omp.h>
-#define WETDEM_PRAGMA(x) _Pragma(#x)
-#define WETDEM_OMP(x) WETDEM_PRAGMA(omp x)
-#else
-#define WETDEM_OMP(x)
 #endif
 
 #if defined(__GNUC__) || defined(__clang__)
@@ -36,8 +32,18 @@ namespace wetdem {
 /// Loops over fewer particles than this run on one thread (a parallel region costs microseconds).
 inline std::size_t parallel_min_particles = 4096;
 
-/// Number of threads the parallel loops may use (1 without OpenMP).
+namespace detail {
+/// The thread's place in the pass it runs (core/thread_team.hpp): id and team size.
+inline thread_local int team_id = 0;
+inline thread_local int team_size = 1;
+/// The thread count set by set_threads() (0: not set).
+inline int threads_set = 0;
+}  // namespace detail
+
+/// Number of threads the parallel passes use: set_threads()'s, else OpenMP's (OMP_NUM_THREADS,
+/// omp_set_num_threads) when the program is compiled with OpenMP, else 1.
 inline int max_threads() noexcept {
+    if (detail::threads_set > 0) return detail::threads_set;
 #if defined(_OPENMP)
     return omp_get_max_threads();
 #else
@@ -45,28 +51,18 @@ inline int max_threads() noexcept {
 #endif
 }
 
-/// Threads in the current parallel region (1 outside one or without OpenMP).
-inline int num_threads() noexcept {
-#if defined(_OPENMP)
-    return omp_get_num_threads();
-#else
-    return 1;
-#endif
-}
+/// Threads in the pass this thread runs (1 outside one).
+inline int num_threads() noexcept { return detail::team_size; }
 
-inline int thread_id() noexcept {
-#if defined(_OPENMP)
-    return omp_get_thread_num();
-#else
-    return 0;
-#endif
-}
+/// This thread's id in the pass it runs (0 outside one, and for the thread that started it).
+inline int thread_id() noexcept { return detail::team_id; }
 
+/// The thread count of the parallel passes (n > 0; other values leave it as it is).
 inline void set_threads(int n) noexcept {
+    if (n <= 0) return;
+    detail::threads_set = n;
 #if defined(_OPENMP)
-    if (n > 0) omp_set_num_threads(n);
-#else
-    (void)n;
+    omp_set_num_threads(n);
 #endif
 }
 

@@ -1,9 +1,9 @@
-// Loops over particles: OpenMP when the loop is long enough and threads are available, a plain
-// loop otherwise (entering an OpenMP region costs microseconds and an allocation, even with
-// a false `if` clause).
+// Loops over particles: on the thread team (core/thread_team.hpp) when the loop is long enough
+// and threads are available, a plain loop otherwise.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "../config.hpp"
+#include "thread_team.hpp"
 
 namespace wetdem {
 
@@ -25,15 +26,15 @@ struct alignas(64) thread_slot {
 /// True when a loop over n particles should run on several threads.
 inline bool use_threads(std::size_t n) noexcept { return n >= parallel_min_particles && max_threads() > 1; }
 
+/// f(i) for i in [0, n); with threads, thread t of k takes [n t / k, n (t + 1) / k).
 template <class F>
 inline void parallel_for(std::size_t n, F&& f) {
-#if defined(_OPENMP)
     if (use_threads(n)) {
-#pragma omp parallel for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) f(i);
+        parallel_region([&](std::size_t t, std::size_t k) {
+            for (std::size_t i = n * t / k, e = n * (t + 1) / k; i < e; ++i) f(i);
+        });
         return;
     }
-#endif
     for (std::size_t i = 0; i < n; ++i) f(i);
 }
 
@@ -87,17 +88,16 @@ T max_blocks(std::size_t n, std::size_t block, std::size_t b0, std::size_t b1, F
 template <class T, class F>
 inline T parallel_max_blocks(std::size_t n, std::size_t block, const F& f) {
     const std::size_t nb = (n + block - 1) / block;
-#if defined(_OPENMP)
     if (use_threads(n)) {
-        decltype(magnitude_bits(T(0))) worst = 0;
-#pragma omp parallel reduction(max : worst)
-        {
-            const std::size_t k = std::size_t(num_threads()), t = std::size_t(thread_id());
-            worst = magnitude_bits(max_blocks<T>(n, block, nb * t / k, nb * (t + 1) / k, f));
-        }
-        return from_magnitude_bits<T>(worst);
+        // one atomic max per thread (a max does not depend on the order)
+        std::atomic<decltype(magnitude_bits(T(0)))> worst{0};
+        parallel_region([&](std::size_t t, std::size_t k) {
+            const auto v = magnitude_bits(max_blocks<T>(n, block, nb * t / k, nb * (t + 1) / k, f));
+            for (auto w = worst.load(std::memory_order_relaxed); v > w && !worst.compare_exchange_weak(w, v, std::memory_order_relaxed);) {
+            }
+        });
+        return from_magnitude_bits<T>(worst.load(std::memory_order_relaxed));
     }
-#endif
     return max_blocks<T>(n, block, 0, nb, f);
 }
 

@@ -60,7 +60,7 @@ inline std::string fmt_vec(const Eigen::Vector3d& v) {
 }  // namespace detail
 
 template <class... Policies>
-class scene {
+class alignas(64) scene {
     static_assert((detail::has_category<Policies> && ...),
                   "wetdem::scene: every policy must be a precision, contact law, integrator, "
                   "neighbour search or transfer policy (a type with a nested `category`)");
@@ -1601,17 +1601,15 @@ private:
             suspension_pairs_ = bridge_rows(0, n, n, nullptr, mine.forming, mine.freed);
         } else {
             std::vector<std::size_t> pairs_of(nt, 0);
-            WETDEM_OMP(parallel)
-            {
-                const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
+            parallel_region([&](std::size_t id, std::size_t k) {
                 const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
                 auto& mine = bridge_threads_[id].value;
                 pairs_of[id] = bridge_rows(lo, hi, hi, &mine.cross, mine.forming, mine.freed);
-                WETDEM_OMP(barrier)
+                team_barrier();
                 for (std::size_t u = 0; u < k; ++u)
                     for (const auto& c : bridge_threads_[u].value.cross)
                         if (c.j >= lo && c.j < hi) apply_share(c);
-            }
+            });
             for (auto p : pairs_of) suspension_pairs_ += p;
         }
         freed_walls_.clear();
@@ -2579,16 +2577,13 @@ private:
         cross_.resize(nt);
         wall_sums_.assign(nt * nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
         auto* f = store_.template data<field::force>();
-        int used = 1;
-        WETDEM_OMP(parallel)
-        {
-            const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
-            WETDEM_OMP(single)
-            used = int(k);
+        std::size_t used = 1;
+        parallel_region([&](std::size_t id, std::size_t k) {
+            if (id == 0) used = k;
             const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
             cross_[id].value.clear();
             rows(lo, hi, hi, *batches_[id], &cross_[id].value);
-            WETDEM_OMP(barrier)
+            team_barrier();
             for (std::size_t u = 0; u < k; ++u)
                 for (const auto& c : cross_[u].value)
                     if (c.j >= lo && c.j < hi) {
@@ -2596,9 +2591,9 @@ private:
                         if constexpr (rotating) store_.template data<field::torque>()[c.j] += c.tau;
                     }
             wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
-        }
+        });
         if constexpr (periodic) collect_virial(false);
-        collect_wall_sums(std::size_t(used));
+        collect_wall_sums(used);
         mesh_pass(t, *batches_[0]);
     }
 
@@ -2736,36 +2731,45 @@ private:
         const auto* r = store_.template data<field::radius>();
         const auto* im = store_.template data<field::inv_mass>();
         const auto* mat = store_.template data<field::material>();
+        // every column and table the loop reads, in locals: a member read in the loop would be
+        // a load from the scene object each time (the thread that runs it may not own its line)
+        [[maybe_unused]] const std::uint8_t* st = nullptr;
+        [[maybe_unused]] const real* core = nullptr;
+        if constexpr (Cores) {
+            st = store_.template data<field::moisture_state>();
+            core = store_.template data<field::core_radius>();
+        }
+        [[maybe_unused]] const vec3<real>* w = nullptr;
+        if constexpr (rotating) w = store_.template data<field::angular_velocity>();
+        [[maybe_unused]] const state_type* state = nullptr;
+        if constexpr (has_history) state = pairs_.state.data();
+        [[maybe_unused]] const std::uint8_t* img = nullptr;
+        if constexpr (periodic) img = pairs_.topo.image.data();
         const int n = b.n;
         for (int q = 0; q < n; ++q) {
             const std::uint32_t i = b.i[q], j = b.j[q], k = b.k[q];
             b.ri[q] = r[i];
             b.rj[q] = r[j];
-            if constexpr (Cores) {
-                const auto* st = store_.template data<field::moisture_state>();
+            if constexpr (Cores)
                 if (suspension_pair_of(st, i, j)) {
-                    const auto* core = store_.template data<field::core_radius>();
                     b.ri[q] = core[i];
                     b.rj[q] = core[j];
                 }
-            }
             b.imi[q] = im[i];
             b.imj[q] = im[j];
             vec3<real> dv = v[i] - v[j];
-            if constexpr (periodic) dv -= image_velocity_[pairs_.topo.image[k]];
+            if constexpr (periodic) dv -= image_velocity_[img[k]];
             b.vx[q] = dv[0];
             b.vy[q] = dv[1];
             b.vz[q] = dv[2];
-            if constexpr (rotating) {
-                const auto* w = store_.template data<field::angular_velocity>();
+            if constexpr (rotating)
                 for (int c = 0; c < 3; ++c) {
                     b.wi[c][q] = w[i][c];
                     b.wj[c][q] = w[j][c];
                 }
-            }
             if constexpr (has_history) {
                 if (b.fresh[q] != real(0)) b.zero_state(q);
-                else b.put_state(q, pairs_.state[k]);
+                else b.put_state(q, state[k]);
             }
             if (!uniform) b.put_coefficients(q, coeff(mat[i], mat[j]));
         }
@@ -2778,6 +2782,10 @@ private:
         if (uniform) b.template evaluate<true>(coeff_[0], dt, velocity_lag);
         else b.template evaluate<false>(coeff_[0], dt, velocity_lag);
         auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;
+        if constexpr (rotating) tq = store_.template data<field::torque>();
+        [[maybe_unused]] state_type* state = nullptr;
+        if constexpr (has_history) state = pairs_.state.data();
         [[maybe_unused]] Eigen::Matrix3d* virial = nullptr;
         if constexpr (periodic) virial = &virial_threads_[std::size_t(thread_id())].value;
         for (int q = 0; q < n; ++q) {
@@ -2787,17 +2795,16 @@ private:
             f[i] += fq;
             if constexpr (periodic) add_virial(*virial, vec3<double>(double(b.dx[q]), double(b.dy[q]), double(b.dz[q])), fq.template cast<double>());
             if constexpr (rotating) {
-                auto* tq = store_.template data<field::torque>();
                 tq[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
                 tjq = vec3<real>(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
             }
             if (j < own) {
                 f[j] -= fq;
-                if constexpr (rotating) store_.template data<field::torque>()[j] += tjq;
+                if constexpr (rotating) tq[j] += tjq;
             } else {
                 cross->push_back({j, fq, tjq});
             }
-            if constexpr (has_history) pairs_.state[k] = b.get_state(q);
+            if constexpr (has_history) state[k] = b.get_state(q);
         }
         b.n = 0;
     }
@@ -2894,11 +2901,7 @@ private:
             t.value.visited = 0;
         }
         if (!threaded) return body(wall_slots_[0].value, std::size_t(0), n);
-        WETDEM_OMP(parallel)
-        {
-            const std::size_t k = std::size_t(num_threads()), id = std::size_t(thread_id());
-            body(wall_slots_[id].value, n * id / k, n * (id + 1) / k);
-        }
+        parallel_region([&](std::size_t id, std::size_t k) { body(wall_slots_[id].value, n * id / k, n * (id + 1) / k); });
     }
     /// The slots joined in thread order (= list order): the freed and formed bridges appended to
     /// the pass's lists, the kept mesh bridges to `next`; returns the sums.

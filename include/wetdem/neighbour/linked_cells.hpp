@@ -89,16 +89,13 @@ struct linked_cells : rebuilt_every_step {
             return;
         }
         parts_.resize(std::size_t(nt));
-        WETDEM_OMP(parallel num_threads(nt))
-        {
-            const std::size_t k = std::size_t(num_threads()), t = std::size_t(thread_id());
+        parallel_region([&](std::size_t t, std::size_t k) {
             const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
             auto& mine = parts_[t].value;
             mine.part.clear();
             rows(s, extra, lo, hi, out.row.data(), mine.part, mine.buf);
-            WETDEM_OMP(barrier)
-            WETDEM_OMP(single)
-            {
+            team_barrier();
+            if (t == 0) {
                 // row[] holds per-block offsets: shift each block by the entries before it
                 std::uint32_t base = 0;
                 for (std::size_t u = 0; u < k; ++u) {
@@ -108,8 +105,9 @@ struct linked_cells : rebuilt_every_step {
                 }
                 out.partner.resize(base);
             }
+            team_barrier();
             std::copy(mine.part.begin(), mine.part.end(), out.partner.begin() + out.row[lo]);
-        }
+        });
     }
 
     std::vector<std::uint32_t> cell_of, cell_start, sorted;
