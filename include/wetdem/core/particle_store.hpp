@@ -5,6 +5,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <span>
 #include <tuple>
 #include <utility>
@@ -99,16 +101,31 @@ private:
         else
             return value_type<F>{};  // aggregates (std::array columns): value-initialised
     }
+    /// new[i] = old[order[i]] in the column's own memory: the old values are copied to one
+    /// scratch buffer shared by the columns and kept between calls. (A new column per field
+    /// and sort cost a fresh huge page per column, its zeroing and the unmapping of the old
+    /// one, whose TLB shootdown stops the other threads.)
     template <class F>
     void gather_one(const std::vector<std::uint32_t>& order) {
+        using V = value_type<F>;
         auto& c = column<F>();
-        column_vector<value_type<F>> out(order.size());
-        for (std::size_t i = 0; i < order.size(); ++i) out[i] = c[order[i]];
-        c.swap(out);
+        if constexpr (std::is_trivially_copyable_v<V> && alignof(V) <= alignof(std::max_align_t)) {
+            const std::size_t words = (c.size() * sizeof(V) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
+            if (scratch_.size() < words) scratch_.resize(words);
+            std::memcpy(static_cast<void*>(scratch_.data()), static_cast<const void*>(c.data()), c.size() * sizeof(V));
+            const V* old = reinterpret_cast<const V*>(scratch_.data());
+            c.resize(order.size());
+            for (std::size_t i = 0; i < order.size(); ++i) c[i] = old[order[i]];
+        } else {
+            column_vector<V> out(order.size());
+            for (std::size_t i = 0; i < order.size(); ++i) out[i] = c[order[i]];
+            c.swap(out);
+        }
     }
 
     std::tuple<column_vector<typename Fields::template type<T>>...> cols_;
     std::size_t n_ = 0;
+    std::vector<std::max_align_t> scratch_;  ///< gather_one's copy of a column
 };
 
 }  // namespace wetdem
