@@ -31,7 +31,7 @@ Peer scene (drum10k, same physics as in.drum.lmp):
   --drum-radius R      (m, default: box x-high minus the 2 mm margin gen_packing.py adds)
   --ylo Y --yhi Y      end caps (m, default: box y-bounds minus/plus the same margin)
   --steps N            time steps (default 20000)
-  --threads T          OpenMP threads (default 1)
+  --threads T          threads of the parallel passes (default 1)
   --stl FILE           the drum as a triangle mesh (../shared/peers/gen_drum_stl.py, as LIGGGHTS
                        runs it) instead of the analytic cylinder and caps
 

@@ -17,7 +17,7 @@ gen_packing.py box N FILE) and prints one JSON object.
 
   --data FILE          packing; the box bounds in its header are the six walls
   --steps N            time steps (default 15000)
-  --threads T          OpenMP threads (default 1)
+  --threads T          threads of the parallel passes (default 1)
   --precision P        double|float (default double)
   --vtu DIR            write the end state as DIR/settle_000000.vtu (+ .pvd)
   --sort-interval K    reorder particles spatially every K list builds (default 10, 0 = never)
