@@ -29,7 +29,8 @@
 
 namespace wetdem {
 
-/// Loops over fewer particles than this run on one thread (a parallel region costs microseconds).
+/// Loops over fewer particles than this run on one thread (a pass on the threads costs about a
+/// microsecond to start and end).
 inline std::size_t parallel_min_particles = 4096;
 
 namespace detail {

@@ -172,7 +172,9 @@ private:
 };
 
 /// The team of k threads the passes share (made again when k changes; a program that changes
-/// the thread count while another of its threads runs a pass must not).
+/// the thread count while another of its threads runs a pass must not). A child process made
+/// by fork() has none of its parent's workers: it must not run threaded passes on a team its
+/// parent started (exec, or set_threads(1) in the child).
 inline thread_team& team_of(unsigned k) {
     static std::mutex guard;
     static std::unique_ptr<thread_team> team;
