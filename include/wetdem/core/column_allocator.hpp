@@ -5,8 +5,8 @@
 // 2 MiB of it instead of 4 KiB. The pair pass reads its partners' columns in an order that no
 // prefetcher follows, and each touch of a 4 KiB page that has dropped out of the TLB costs a
 // page walk (in a virtual machine, a two-level one). On this project's machine, whose kernel
-// isolates page tables without PCID, every system call also empties the TLB, and a threaded
-// step makes several (the OpenMP runtime's futex calls at each parallel region).
+// isolates page tables without PCID, every system call also empties the TLB (the reason the
+// passes run on core/thread_team.hpp, which makes none in a step).
 // settle100k, one thread: the advance 12 -> 7.3 s.
 //
 // Smaller columns keep std::allocator: rounding up to 2 MiB would cost more memory than a

@@ -2448,6 +2448,8 @@ private:
         else b.template evaluate_wall<false>(coeff_[0], ww, dt, velocity_lag);
         const auto* x = store_.template data<field::position>();
         auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;  // in a local, as in flush()
+        if constexpr (rotating) tq = store_.template data<field::torque>();
         for (int q = 0; q < b.n; ++q) {
             const std::uint32_t i = b.i[q];
             const vec3<real> fq(b.f[0][q], b.f[1][q], b.f[2][q]);
@@ -2456,7 +2458,7 @@ private:
             const vec3<real> arm = x[i] - b.d2[q] * n - wc;  // contact point - rotation centre
             vec3<real> twq = -cross(arm, fq);
             if constexpr (rotating) {
-                store_.template data<field::torque>()[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
+                tq[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
                 twq -= vec3<real>(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
             }
             fw -= fq.template cast<double>().eigen();
@@ -2577,6 +2579,8 @@ private:
         cross_.resize(nt);
         wall_sums_.assign(nt * nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
         auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;
+        if constexpr (rotating) tq = store_.template data<field::torque>();
         std::size_t used = 1;
         parallel_region([&](std::size_t id, std::size_t k) {
             if (id == 0) used = k;
@@ -2588,7 +2592,7 @@ private:
                 for (const auto& c : cross_[u].value)
                     if (c.j >= lo && c.j < hi) {
                         f[c.j] -= c.f;
-                        if constexpr (rotating) store_.template data<field::torque>()[c.j] += c.tau;
+                        if constexpr (rotating) tq[c.j] += c.tau;
                     }
             wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
         });
