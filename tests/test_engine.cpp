@@ -294,14 +294,23 @@ TEST_CASE("threads: the threaded pair loop gives the serial result to round-off"
         s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
         s.set_time_step(5e-6 * u::seconds);
         run_on_threads(s, threads, 2000);
-        return s.particles().column<field::position>();
+        return std::pair(s.particles().column<field::position>(), s.phase_seconds());
     };
-    const auto a = final_state(1);
-    const auto b = final_state(2);
+    const auto [a, one] = final_state(1);
+    const auto [b, two] = final_state(2);
     double worst = 0;
     for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
     MESSAGE("largest position difference 1 vs 2 threads: " << worst << " m");
     CHECK(worst < 1e-9);
+    // the balance accounting: no threaded pass on one thread; on two, the slowest thread's
+    // working time fits inside the contact phase's wall time (its own clock), the mean below it
+    CHECK(one.contact_busy_max == 0.0);
+    CHECK(one.contact_balance() == 1.0);
+    CHECK(two.contact_busy_max > 0.0);
+    CHECK(two.contact_busy_max <= two.contacts);
+    CHECK(two.contact_busy_mean <= two.contact_busy_max);
+    CHECK(two.contact_busy_mean >= 0.5 * two.contact_busy_max);
+    MESSAGE("contact pass balance on 2 threads: " << two.contact_balance());
 }
 
 namespace {

@@ -42,7 +42,8 @@ Physics: E = 1e7 Pa, nu = 0.3, e = 0.5, mu = 0.5, density 2500 kg/m^3, gravity -
 JSON keys with --data: particles, steps, loop_seconds, particle_steps_per_second,
 kinetic_energy (J), mean_contacts, drive_torque (N m about +y at the end), rebuilds, threads,
 walls ("analytic" or "mesh"), time_shares (fractions of the loop: integrate, neighbours,
-contacts, meshes).
+contacts, meshes), contact_thread_balance (with threads: the contact passes' mean working time
+of a thread over the slowest's; 1 on one thread).
 )";
 
 struct setup {
@@ -116,7 +117,8 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
         .add("list_entries_per_particle", double(s.pairs().size()) / double(s.size()))
         .add("threads", max_threads())
         .add("walls", stl.empty() ? "analytic" : "mesh")
-        .add_raw("time_shares", wetdem::examples::time_shares(s.phase_seconds(), secs));
+        .add_raw("time_shares", wetdem::examples::time_shares(s.phase_seconds(), secs))
+        .add("contact_thread_balance", s.phase_seconds().contact_balance());
     std::cout << j.str() << std::endl;
     return 0;
 }

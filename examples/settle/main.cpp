@@ -31,7 +31,8 @@ Output keys: particles, steps, loop_seconds (time-stepping loop only), particle_
 kinetic_energy (translational, J, at the end), mean_contacts (particle-particle contacts per
 particle at the end, as LAMMPS' contact/atom), rebuilds (neighbour-list builds), threads,
 list_entries_per_particle, precision, time_shares (fractions of the loop: integrate,
-neighbours, contacts, meshes, bridges, transfer).
+neighbours, contacts, meshes, bridges, transfer), contact_thread_balance (with threads: the
+contact passes' mean working time of a thread over the slowest's; 1 on one thread).
 )";
 
 template <class Real>
@@ -78,7 +79,8 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
         .add("list_entries_per_particle", double(s.pairs().size()) / double(s.size()))
         .add("threads", max_threads())
         .add("precision", std::string(sizeof(Real) == 4 ? "float" : "double"))
-        .add_raw("time_shares", examples::time_shares(s.phase_seconds(), secs));
+        .add_raw("time_shares", examples::time_shares(s.phase_seconds(), secs))
+        .add("contact_thread_balance", s.phase_seconds().contact_balance());
     std::cout << j.str() << std::endl;
     return 0;
 }

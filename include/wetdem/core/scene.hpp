@@ -613,7 +613,13 @@ public:
     /// and suspension contacts, liquid transfer.
     struct phase_times {
         double integrate = 0, neighbours = 0, contacts = 0, meshes = 0, bridges = 0, transfer = 0;
+        /// The threaded pair and wall passes: each pass adds its slowest thread's working time
+        /// (rows, shares and walls; not the waits) to contact_busy_max and the threads' mean to
+        /// contact_busy_mean. Their ratio is the passes' balance (1: no thread waited).
+        double contact_busy_max = 0, contact_busy_mean = 0;
         double total() const { return integrate + neighbours + contacts + meshes + bridges + transfer; }
+        /// contact_busy_mean / contact_busy_max, 1 where no pass ran on threads.
+        double contact_balance() const { return contact_busy_max > 0 ? contact_busy_mean / contact_busy_max : 1.0; }
     };
     const phase_times& phase_seconds() const noexcept { return phase_; }
     /// Why the neighbour lists were rebuilt: a particle's displacement (plus growth) reached half
@@ -1318,30 +1324,17 @@ private:
         // a contact that opened in this very step is open now: the pair pass need not visit it
         // (its gap may exceed the active entries' bound), so clear its flag here lest it resume
         // an old history
-        for (std::size_t k = 0; k < pairs_.gap.size(); ++k)
-            if (pairs_.gap[k] > float(law::interaction_range)) pairs_.closed[k] = 0;
+        {
+            const float* gap = pairs_.gap.data();
+            std::uint8_t* closed = pairs_.closed.data();
+            parallel_for(pairs_.gap.size(), [=](std::size_t k) {
+                if (gap[k] > float(law::interaction_range)) closed[k] = 0;
+            });
+        }
         reach_ = 0;
         growth_ = 0;
         forget_active_entries();
-        if constexpr (!search_type::every_step) {
-            auto& x0 = col<field::reference_position>();
-            const auto& x = col<field::position>();
-            std::copy(x.begin(), x.begin() + std::ptrdiff_t(store_.size()), x0.begin());
-        }
-        if constexpr (tracks_growth) {
-            const auto& r = col<field::radius>();
-            std::copy(r.begin(), r.begin() + std::ptrdiff_t(store_.size()), col<field::reference_radius>().begin());
-        }
-        // particle bounding box (for the wall-shift bounds) and the wall candidate lists
-        const auto& x = col<field::position>();
-        box_lo_.setConstant(std::numeric_limits<double>::max());
-        box_hi_.setConstant(std::numeric_limits<double>::lowest());
-        for (const auto& p : x) {
-            box_lo_ = box_lo_.cwiseMin(p.template cast<double>().eigen());
-            box_hi_ = box_hi_.cwiseMax(p.template cast<double>().eigen());
-        }
-        build_wall_lists(planes_);
-        build_wall_lists(cylinders_);
+        after_build();
         build_mesh_lists();
         weigh_rows();
         if constexpr (bridges) recount_bridge_liquid();  // bridges dropped with their pairs, a new order
@@ -1356,14 +1349,16 @@ private:
         const std::size_t n = store_.size();
         row_cost_.clear();
         if (!use_threads(n)) return;
-        row_cost_.assign(n + 1, 0);
-        const auto& row = pairs_.topo.row;
+        row_cost_.resize(n + 1);
+        row_cost_[0] = 0;
+        const std::uint32_t* row = pairs_.topo.row.data();
         const float* gap = pairs_.gap.data();
-        for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t* cost = row_cost_.data();
+        parallel_for(n, [=](std::size_t i) {  // rows are independent
             std::uint64_t c = row[i + 1] - row[i];
             for (auto k = row[i]; k < row[i + 1] && gap[k] <= 0.0f; ++k) c += 4;  // rows are gap-ordered
-            row_cost_[i + 1] = c;
-        }
+            cost[i + 1] = c;
+        });
         auto candidates = [&](const auto& walls) {
             for (const auto& w : walls)
                 for (const auto p : w.list.particle) row_cost_[std::size_t(p) + 1] += 5;
@@ -1399,19 +1394,81 @@ private:
         pairs_.gap.swap(gap_scratch_);
     }
 
-    template <class W>
-    void build_wall_lists(std::vector<W>& list) {
-        const auto& x = col<field::position>();
-        const auto& r = col<field::radius>();
+    /// A thread's share of after_build(): its particles' bounding box and candidates of each
+    /// plane, then each cylinder.
+    struct build_slot {
+        Eigen::Vector3d lo, hi;
+        std::vector<std::vector<std::uint32_t>> walls;
+    };
+
+    /// After a list build, one pass over the particles (on the threads, each its range; the
+    /// same result on any number): the reference positions (and radii) of the displacement
+    /// bound, the particles' bounding box (for the wall-shift bounds) and the candidates of
+    /// the planes and cylinders, joined in index order. A serial pass here read every line the
+    /// other threads' advance had written: on two threads it took 240 us of a settle10k build.
+    void after_build() {
+        const std::size_t n = store_.size();
+        const std::size_t nw = planes_.size() + cylinders_.size();
+        const std::size_t nt = use_threads(n) ? std::size_t(max_threads()) : 1;
+        if (build_slots_.size() < nt) build_slots_.resize(nt);
         const real reach = real(search_.skin() + interaction_range());
-        for (auto& w : list) {
-            const auto pose = w.shape.template pose<real>();
-            fresh_walls_.clear();
-            for (std::size_t i = 0; i < store_.size(); ++i)
-                if (pose.distance(x[i]) < r[i] + reach) fresh_walls_.push_back(std::uint32_t(i));
-            w.list.adopt(fresh_walls_);
-            w.built = w.shape;
+        auto pass = [&](std::size_t t, std::size_t k) {
+            const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
+            auto& slot = build_slots_[t].value;
+            const auto* x = store_.template data<field::position>();
+            const auto* r = store_.template data<field::radius>();
+            if constexpr (!search_type::every_step) std::copy(x + lo, x + hi, store_.template data<field::reference_position>() + lo);
+            if constexpr (tracks_growth) std::copy(r + lo, r + hi, store_.template data<field::reference_radius>() + lo);
+            slot.lo.setConstant(std::numeric_limits<double>::max());
+            slot.hi.setConstant(std::numeric_limits<double>::lowest());
+            for (std::size_t i = lo; i < hi; ++i) {
+                slot.lo = slot.lo.cwiseMin(x[i].template cast<double>().eigen());
+                slot.hi = slot.hi.cwiseMax(x[i].template cast<double>().eigen());
+            }
+            slot.walls.resize(nw);
+            std::size_t q = 0;
+            auto candidates = [&](const auto& list) {
+                for (const auto& w : list) {
+                    const auto pose = w.shape.template pose<real>();
+                    auto& c = slot.walls[q++];
+                    c.clear();
+                    for (std::size_t i = lo; i < hi; ++i)
+                        if (pose.distance(x[i]) < r[i] + reach) c.push_back(std::uint32_t(i));
+                }
+            };
+            candidates(planes_);
+            candidates(cylinders_);
+        };
+        std::size_t used = 1;  // the pass's thread count (1 inside another pass)
+        if (nt == 1) {
+            pass(0, 1);
+        } else {
+            parallel_region([&](std::size_t t, std::size_t k) {
+                if (t == 0) used = k;
+                pass(t, k);
+            });
         }
+        box_lo_.setConstant(std::numeric_limits<double>::max());
+        box_hi_.setConstant(std::numeric_limits<double>::lowest());
+        for (std::size_t t = 0; t < used; ++t) {
+            box_lo_ = box_lo_.cwiseMin(build_slots_[t].value.lo);
+            box_hi_ = box_hi_.cwiseMax(build_slots_[t].value.hi);
+        }
+        std::size_t q = 0;
+        auto adopt = [&](auto& list) {
+            for (auto& w : list) {
+                fresh_walls_.clear();
+                for (std::size_t t = 0; t < used; ++t) {
+                    const auto& c = build_slots_[t].value.walls[q];
+                    fresh_walls_.insert(fresh_walls_.end(), c.begin(), c.end());
+                }
+                ++q;
+                w.list.adopt(fresh_walls_);
+                w.built = w.shape;
+            }
+        };
+        adopt(planes_);
+        adopt(cylinders_);
     }
 
     /// Reorders the particles along a Z-order curve of cells about one diameter wide, so that
@@ -2582,12 +2639,18 @@ private:
         [[maybe_unused]] vec3<real>* tq = nullptr;
         if constexpr (rotating) tq = store_.template data<field::torque>();
         std::size_t used = 1;
+        if (busy_.size() < nt) busy_.resize(nt);
+        if (outside_.size() < nt) outside_.resize(nt);
         parallel_region([&](std::size_t id, std::size_t k) {
             if (id == 0) used = k;
+            const auto start = clock::now();
             const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
             cross_[id].value.clear();
+            prefetch_outside_partners(outside_[id].value, lo, hi);
             rows(lo, hi, hi, *batches_[id], &cross_[id].value);
+            const auto arrived = clock::now();
             team_barrier();
+            const auto resumed = clock::now();
             for (std::size_t u = 0; u < k; ++u)
                 for (const auto& c : cross_[u].value)
                     if (c.j >= lo && c.j < hi) {
@@ -2595,10 +2658,55 @@ private:
                         if constexpr (rotating) tq[c.j] += c.tau;
                     }
             wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
+            busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
         });
+        double most = 0, sum = 0;
+        for (std::size_t u = 0; u < used; ++u) {
+            most = std::max(most, busy_[u].value);
+            sum += busy_[u].value;
+        }
+        phase_.contact_busy_max += most;
+        phase_.contact_busy_mean += sum / double(used);
         if constexpr (periodic) collect_virial(false);
         collect_wall_sums(used);
         mesh_pass(t, *batches_[0]);
+    }
+
+    /// The partners of rows [lo, hi) that lie beyond them, each once: particles another thread
+    /// advanced, whose lines this thread's pair pass reads from the other core.
+    struct outside_partners {
+        std::vector<std::uint32_t> j;
+        std::size_t build = ~std::size_t(0), lo = 0, hi = 0, entries = 0;
+    };
+    /// Asks for the position, velocity and angular velocity lines of the rows' outside partners
+    /// at once, before the pass: fetched together, their core-to-core latencies overlap instead
+    /// of stalling the scan one by one (settle10k, 2 threads: the pass's slower thread 227 ->
+    /// 215 us, whole runs about 4 % faster; performance.md §3). The list is made again after a
+    /// build or when the range changes.
+    void prefetch_outside_partners(outside_partners& o, std::size_t lo, std::size_t hi) {
+        if (o.build != rebuilds_ || o.lo != lo || o.hi != hi || o.entries != pairs_.size()) {
+            o.j.clear();
+            const std::uint32_t* row = pairs_.topo.row.data();
+            const std::uint32_t* partner = pairs_.topo.partner.data();
+            for (std::size_t i = lo; i < hi; ++i)
+                for (auto k = row[i]; k < row[i + 1]; ++k)
+                    if (partner[k] >= hi || partner[k] < lo) o.j.push_back(partner[k]);
+            std::sort(o.j.begin(), o.j.end());
+            o.j.erase(std::unique(o.j.begin(), o.j.end()), o.j.end());
+            o.build = rebuilds_;
+            o.lo = lo;
+            o.hi = hi;
+            o.entries = pairs_.size();
+        }
+        const auto* x = store_.template data<field::position>();
+        const auto* v = store_.template data<field::velocity>();
+        [[maybe_unused]] const vec3<real>* w = nullptr;
+        if constexpr (rotating) w = store_.template data<field::angular_velocity>();
+        for (const auto j : o.j) {
+            WETDEM_PREFETCH(x + j, 0);
+            WETDEM_PREFETCH(v + j, 0);
+            if constexpr (rotating) WETDEM_PREFETCH(w + j, 0);
+        }
     }
 
     /// Every wall's candidates among the particles [lo, hi).
@@ -2958,7 +3066,10 @@ private:
     pair_list<state_type, has_history, bridges> pairs_;
     pair_topology fresh_;
     std::vector<std::uint32_t> fresh_walls_;
+    std::vector<thread_slot<build_slot>> build_slots_;  ///< after_build()
     std::vector<float> gap_scratch_;
+    std::vector<thread_slot<outside_partners>> outside_;  ///< prefetch_outside_partners(), per thread
+    std::vector<thread_slot<double>> busy_;  ///< each thread's working seconds in the last threaded contact pass
     std::vector<std::uint64_t> row_cost_;  ///< prefix of the rows' work estimate (weigh_rows); empty: by entries
     using clock = std::chrono::steady_clock;
     phase_times phase_{};

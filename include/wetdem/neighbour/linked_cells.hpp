@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -34,13 +35,46 @@ struct linked_cells : rebuilt_every_step {
         const auto* x = s.template data<field::position>();
         const auto* r = s.template data<field::radius>();
         const std::size_t n = s.size();
+        // the loops that read the particles run on the threads, each over its range (a serial
+        // one would read every line the other threads' advance wrote); the counting sort reads
+        // only cell_of
+        const bool threaded = use_threads(n);
         vec3<T> lo = vec3<T>::Constant(std::numeric_limits<T>::max());
         vec3<T> hi = vec3<T>::Constant(std::numeric_limits<T>::lowest());
         T rmax = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            lo = lo.cwiseMin(x[i]);
-            hi = hi.cwiseMax(x[i]);
-            rmax = std::max(rmax, r[i]);
+        auto bounds = [&](std::size_t i0, std::size_t i1, vec3<T>& l, vec3<T>& h, T& rm) {
+            for (std::size_t i = i0; i < i1; ++i) {
+                l = l.cwiseMin(x[i]);
+                h = h.cwiseMax(x[i]);
+                rm = std::max(rm, r[i]);
+            }
+        };
+        if (threaded) {
+            // per thread: lo, hi and rmax, in double (exact for float too)
+            extents_.resize(std::size_t(max_threads()));
+            std::size_t used = 1;
+            parallel_region([&](std::size_t t, std::size_t k) {
+                if (t == 0) used = k;
+                vec3<T> l = lo, h = hi;
+                T rm = 0;
+                bounds(n * t / k, n * (t + 1) / k, l, h, rm);
+                auto& e = extents_[t].value;
+                for (int d = 0; d < 3; ++d) {
+                    e[std::size_t(d)] = double(l[d]);
+                    e[std::size_t(d) + 3] = double(h[d]);
+                }
+                e[6] = double(rm);
+            });
+            for (std::size_t t = 0; t < used; ++t) {
+                const auto& e = extents_[t].value;
+                for (int d = 0; d < 3; ++d) {
+                    lo[d] = std::min(lo[d], T(e[std::size_t(d)]));
+                    hi[d] = std::max(hi[d], T(e[std::size_t(d) + 3]));
+                }
+                rmax = std::max(rmax, T(e[6]));
+            }
+        } else {
+            bounds(0, n, lo, hi, rmax);
         }
         if (n == 0) lo = hi = vec3<T>::Zero();
         double h = 2.0 * double(rmax) + extra;
@@ -58,10 +92,16 @@ struct linked_cells : rebuilt_every_step {
         const std::size_t cells = std::size_t(dims_[0] * dims_[1] * dims_[2]);
         cell_of.resize(n);
         cell_start.assign(cells + 1, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            const auto c = cell_index(x[i]);
-            cell_of[i] = std::uint32_t(c);
-            ++cell_start[c + 1];
+        std::uint32_t* cell = cell_of.data();
+        if (threaded) {
+            parallel_for(n, [&](std::size_t i) { cell[i] = std::uint32_t(cell_index(x[i])); });
+            for (std::size_t i = 0; i < n; ++i) ++cell_start[cell[i] + 1];
+        } else {
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto c = cell_index(x[i]);
+                cell[i] = std::uint32_t(c);
+                ++cell_start[c + 1];
+            }
         }
         for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
         sorted.resize(n);
@@ -71,10 +111,13 @@ struct linked_cells : rebuilt_every_step {
         auto& cols = sorted_of<T>();
         cols.x.resize(n);
         cols.r.resize(n);
-        for (std::size_t k = 0; k < n; ++k) {
-            cols.x[k] = x[sorted[k]];
-            cols.r[k] = r[sorted[k]];
-        }
+        vec3<T>* xs = cols.x.data();
+        T* rs = cols.r.data();
+        const std::uint32_t* order = sorted.data();
+        parallel_for(n, [=](std::size_t k) {
+            xs[k] = x[order[k]];
+            rs[k] = r[order[k]];
+        });
     }
 
     /// Half list of the binned particles; rows in contiguous blocks per thread, concatenated
@@ -190,6 +233,7 @@ private:
         std::vector<std::uint32_t> part, buf;  ///< a block's partners, one row's scratch
     };
     std::vector<thread_slot<thread_rows>> parts_;
+    std::vector<thread_slot<std::array<double, 7>>> extents_;  ///< bin(): each thread's lo, hi, rmax
 };
 
 }  // namespace wetdem::neighbour
