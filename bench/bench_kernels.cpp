@@ -1,9 +1,18 @@
 // Micro-benchmarks: one contact-law evaluation (ns per contact) for each law and precision, and
-// one neighbour-list build (ns per listed pair) for each search.
+// one neighbour-list build (ns per listed pair) for each search; and the machine's cost of
+// handing a cache line from one core to the other (what each line that two threads touch in a
+// step costs a threaded pass).
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <cstdint>
 #include <random>
+#include <thread>
 #include <vector>
+#if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 #include "common.hpp"
 
@@ -69,6 +78,64 @@ void neighbour_build(benchmark::State& st) {
     st.counters["sec_per_pair"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// One cache line handed back and forth between a thread on each of two cores (the first two
+/// the process may use): sec_per_handoff is half a round trip. On this project's machine it
+/// has read 70 ns and, after the hypervisor moved the cores, 220 ns (docs/performance.md §3).
+void cache_line_handoff(benchmark::State& st) {
+#if defined(__linux__)
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    sched_getaffinity(0, sizeof allowed, &allowed);
+    int cpu[2] = {-1, -1};
+    for (int c = 0, found = 0; c < CPU_SETSIZE && found < 2; ++c)
+        if (CPU_ISSET(c, &allowed)) cpu[found++] = c;
+    if (cpu[1] < 0) {
+        st.SkipWithError("needs two cores");
+        return;
+    }
+    auto pin = [](int c) {
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(c, &one);
+        pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+    };
+    struct alignas(64) line {
+        std::atomic<std::uint64_t> v{0};
+    };
+    line flag;
+    constexpr std::uint64_t stop = ~std::uint64_t(0);
+    std::thread partner([&] {
+        pin(cpu[1]);
+        for (std::uint64_t seen = 0;;) {  // answers every odd value with the next even one
+            std::uint64_t v;
+            while ((v = flag.v.load(std::memory_order_acquire)) == seen) {
+            }
+            if (v == stop) return;
+            flag.v.store(v + 1, std::memory_order_release);
+            seen = v + 1;
+        }
+    });
+    pin(cpu[0]);
+    constexpr std::uint64_t trips = 4096;
+    std::uint64_t next = 0;
+    for (auto _ : st) {
+        for (std::uint64_t k = 0; k < trips; ++k) {
+            flag.v.store(next + 1, std::memory_order_release);
+            while (flag.v.load(std::memory_order_acquire) != next + 2) {
+            }
+            next += 2;
+        }
+    }
+    flag.v.store(stop, std::memory_order_release);
+    partner.join();
+    pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed);
+    st.counters["sec_per_handoff"] =
+        benchmark::Counter(double(2 * trips), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+#else
+    st.SkipWithError("Linux only (thread affinity)");
+#endif
+}
+
 }  // namespace
 
 // sec_per_contact: time of one evaluation of the law (kernel only, data in cache)
@@ -86,5 +153,8 @@ BENCHMARK(law_kernel<LS, float>)->Name("law/linear_spring_dashpot/float");
 BENCHMARK(neighbour_build<neighbour::brute_force>)->Name("search/brute_force")->Arg(10);
 BENCHMARK(neighbour_build<neighbour::linked_cells>)->Name("search/linked_cells")->Arg(10)->Arg(30);
 BENCHMARK(neighbour_build<neighbour::verlet_list<>>)->Name("search/verlet_list_skin_0.2mm")->Arg(10)->Arg(30);
+
+// sec_per_handoff: one cache line from one core to the other (half a round trip)
+BENCHMARK(cache_line_handoff)->Name("machine/cache_line_handoff")->UseRealTime();
 
 BENCHMARK_MAIN();
