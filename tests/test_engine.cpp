@@ -568,6 +568,21 @@ TEST_CASE("column_allocator: large columns start on a 2 MiB boundary, advised on
 #endif
 }
 
+TEST_CASE("scene::reserve: adding the reserved particles moves no column") {
+    scene<contact::hertz_mindlin<>> s;
+    const auto m = s.add_material(glass);
+    s.reserve(5000);
+    const auto* x0 = s.particles().data<field::position>();
+    const auto* w0 = s.particles().data<field::angular_velocity>();
+    for (int i = 0; i < 5000; ++i)
+        s.add_particle({u::xyz(0.003 * (i % 20), 0.003 * ((i / 20) % 20), 0.003 * (i / 400)) * u::metres, 1e-3 * u::metres, m});
+    CHECK(s.size() == 5000);
+    CHECK(s.particles().data<field::position>() == x0);
+    CHECK(s.particles().data<field::angular_velocity>() == w0);
+    s.add_particle({u::xyz(0.5, 0.5, 0.5) * u::metres, 1e-3 * u::metres, m});  // one more: the column grows
+    CHECK(s.particles().column<field::position>().capacity() > 5000);
+}
+
 TEST_CASE("a dry scene stores only the columns its policies need") {
     using frictionless = scene<contact::hertz, neighbour::linked_cells>;
     using frictional = scene<contact::hertz_mindlin<>, neighbour::verlet_list<>>;

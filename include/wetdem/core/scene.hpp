@@ -153,6 +153,11 @@ public:
         prepared_ = false;
     }
 
+    /// Room for n particles in every column: adding up to n then moves no column. A large scene
+    /// built particle by particle otherwise grows each column by doubling, and the outgrown
+    /// buffers stay with the allocator (peak memory).
+    void reserve(std::size_t n) { store_.reserve(n); }
+
     /// Adds a particle and returns its id (stable; the index of a particle changes when the
     /// scene sorts particles spatially, see index_of()).
     std::uint64_t add_particle(const particle& p) {
