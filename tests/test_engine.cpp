@@ -453,15 +453,16 @@ TEST_CASE("thread_team: every thread once per pass, a barrier no thread passes e
     const auto caller = std::this_thread::get_id();
     // each id once, the caller's thread as id 0, k = 3
     std::vector<int> seen(3, 0);
-    bool caller_is_0 = false, k_is_3 = true;
+    std::vector<unsigned> ks(3, 0);  // each thread writes its own slot (no race)
+    bool caller_is_0 = false;
     team.run([&](unsigned id, unsigned k) {
         seen[id] += 1;
-        k_is_3 = k_is_3 && k == 3;
+        ks[id] = k;
         if (id == 0) caller_is_0 = std::this_thread::get_id() == caller;
     });
     CHECK(seen == std::vector<int>{1, 1, 1});
     CHECK(caller_is_0);
-    CHECK(k_is_3);
+    CHECK(ks == std::vector<unsigned>{3, 3, 3});
     // after the r-th barrier every thread has counted r + 1 times: 3 (r + 1) arrivals
     std::atomic<int> arrivals{0}, early{0};
     team.run([&](unsigned, unsigned k) {
@@ -492,7 +493,7 @@ TEST_CASE("thread_team: every thread once per pass, a barrier no thread passes e
     team.run([&](unsigned, unsigned) { after.fetch_add(1); });
     CHECK(after.load() == 3);
     // workers that went to sleep (no pass for longer than spin_before_sleep) wake for the next
-    const auto keep = spin_before_sleep;
+    const auto keep = spin_before_sleep.load();
     spin_before_sleep = std::chrono::microseconds(500);
     team.run([](unsigned, unsigned) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(30));

@@ -41,8 +41,8 @@ inline thread_local thread_team* team_now = nullptr;
 }  // namespace detail
 
 /// How long a worker spins without work before it sleeps (waking it then costs the caller a
-/// system call).
-inline std::chrono::microseconds spin_before_sleep{2000};
+/// system call). Atomic: the workers read it while the program may set it.
+inline std::atomic<std::chrono::microseconds> spin_before_sleep{std::chrono::microseconds(2000)};
 
 class thread_team {
 public:
@@ -142,7 +142,7 @@ private:
             for (std::uint32_t spins = 0; (e = epoch_.v.load(std::memory_order_acquire)) == seen;) {
                 WETDEM_SPIN_PAUSE();
                 if ((++spins & 0x3ffu) != 0) continue;
-                if (std::chrono::steady_clock::now() - since < spin_before_sleep) continue;
+                if (std::chrono::steady_clock::now() - since < spin_before_sleep.load(std::memory_order_relaxed)) continue;
                 sleepers_.v.fetch_add(1, std::memory_order_seq_cst);
                 epoch_.v.wait(seen, std::memory_order_seq_cst);  // returns at once if the epoch moved
                 sleepers_.v.fetch_sub(1, std::memory_order_relaxed);
