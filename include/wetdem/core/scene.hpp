@@ -2681,15 +2681,15 @@ private:
     /// advanced, whose lines this thread's pair pass reads from the other core.
     struct outside_partners {
         std::vector<std::uint32_t> j;
-        std::size_t build = ~std::size_t(0), lo = 0, hi = 0, entries = 0;
+        std::size_t build = ~std::size_t(0), lo = 0, hi = 0, entries = 0, particles = 0;
     };
     /// Asks for the position, velocity and angular velocity lines of the rows' outside partners
     /// at once, before the pass: fetched together, their core-to-core latencies overlap instead
     /// of stalling the scan one by one (settle10k, 2 threads: the pass's slower thread 227 ->
-    /// 215 us, whole runs about 4 % faster; performance.md §3). The list is made again after a
-    /// build or when the range changes.
+    /// 215 us, whole runs 2-4 % faster; performance.md §3). The list is made again after a
+    /// build, or when the range, the list or the particle count changes (a loaded state).
     void prefetch_outside_partners(outside_partners& o, std::size_t lo, std::size_t hi) {
-        if (o.build != rebuilds_ || o.lo != lo || o.hi != hi || o.entries != pairs_.size()) {
+        if (o.build != rebuilds_ || o.lo != lo || o.hi != hi || o.entries != pairs_.size() || o.particles != store_.size()) {
             o.j.clear();
             const std::uint32_t* row = pairs_.topo.row.data();
             const std::uint32_t* partner = pairs_.topo.partner.data();
@@ -2702,6 +2702,7 @@ private:
             o.lo = lo;
             o.hi = hi;
             o.entries = pairs_.size();
+            o.particles = store_.size();
         }
         const auto* x = store_.template data<field::position>();
         const auto* v = store_.template data<field::velocity>();
