@@ -93,16 +93,8 @@ struct linked_cells : rebuilt_every_step {
         cell_of.resize(n);
         cell_start.assign(cells + 1, 0);
         std::uint32_t* cell = cell_of.data();
-        if (threaded) {
-            parallel_for(n, [&](std::size_t i) { cell[i] = std::uint32_t(cell_index(x[i])); });
-            for (std::size_t i = 0; i < n; ++i) ++cell_start[cell[i] + 1];
-        } else {
-            for (std::size_t i = 0; i < n; ++i) {
-                const auto c = cell_index(x[i]);
-                cell[i] = std::uint32_t(c);
-                ++cell_start[c + 1];
-            }
-        }
+        parallel_for(n, [&](std::size_t i) { cell[i] = std::uint32_t(cell_index(x[i])); });
+        for (std::size_t i = 0; i < n; ++i) ++cell_start[cell[i] + 1];
         for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
         sorted.resize(n);
         fill_.assign(cell_start.begin(), cell_start.end() - 1);
