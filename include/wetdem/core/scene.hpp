@@ -2929,47 +2929,65 @@ private:
 
     /// Candidates [q0, q1) of wall w: touching ones gathered into the batch, evaluated, scattered;
     /// the reaction force and torque (about the wall's rotation centre) summed into fw, tw.
+    /// The compaction is branch-free, as in pair_rows: every candidate writes its lane, the count
+    /// advances only when it touches; the rest of a lane is filled once the batch is full.
     template <class W>
     void wall_rows(W& w, double t, std::size_t q0, std::size_t q1, batch_type& b, Eigen::Vector3d& fw,
                    Eigen::Vector3d& tw) {
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
-        const auto* mat = store_.template data<field::material>();
         const auto pose = w.shape.template pose<real>();
         const vec3<real> wv = w.motion.v.template cast<real>();
         const vec3<real> ww = w.motion.w.template cast<real>();
         const vec3<real> wc = w.motion.centre(t).template cast<real>();
         const std::uint32_t* cand = w.list.particle.data();
         std::uint8_t* closed = w.list.closed.data();
-        const bool uniform = materials_.size() == 1;
-        auto flush = [&]() {
+        auto flush = [&](int n) {
+            b.n = n;
+            complete_wall_lanes(w, pose, b, wv, ww, wc);
             flush_wall_lanes(b, ww, wc, fw, tw, [&](int q) {
                 if constexpr (has_history) w.list.state[b.k[q]] = b.get_state(q);
             });
         };
-        b.n = 0;
+        int n = 0;  // lanes filled
         for (std::size_t qq = q0; qq < q1; ++qq) {
             const std::uint32_t i = cand[qq];
             const real dist = pose.distance(x[i]);
-            if (!(dist < r[i])) {
-                if (closed[qq]) closed[qq] = 0;
-                continue;
+            // a NaN distance does not touch (the state check reports it)
+            const unsigned touching = unsigned(dist < r[i]), fresh = touching & (1u ^ unsigned(closed[qq]));
+            closed[qq] = std::uint8_t(touching);
+            b.i[n] = i;
+            b.k[n] = std::uint32_t(qq);
+            b.d2[n] = dist;
+            b.fresh[n] = real(int(fresh));
+            n += int(touching);
+            if (n == batch_type::size) {
+                flush(n);
+                n = 0;
             }
-            const int q = b.n++;
-            b.k[q] = std::uint32_t(qq);
-            const vec3<real> n = pose.normal(x[i]);
-            put_wall_lane(b, q, i, n, dist, vec3<real>(x[i] - dist * n), wv, ww, wc);
-            const bool fresh = !closed[qq];
-            closed[qq] = 1;
-            b.fresh[q] = fresh ? real(1) : real(0);
+        }
+        flush(n);
+    }
+
+    /// The normal, contact point, particle data, history and coefficients of the wall lanes
+    /// [0, b.n) that wall_rows compacted (b.i, b.k, b.d2 = distance, b.fresh set).
+    template <class W, class Pose>
+    void complete_wall_lanes(W& w, const Pose& pose, batch_type& b, const vec3<real>& wv, const vec3<real>& ww,
+                             const vec3<real>& wc) {
+        const auto* x = store_.template data<field::position>();
+        const auto* mat = store_.template data<field::material>();
+        const bool uniform = materials_.size() == 1;
+        for (int q = 0; q < b.n; ++q) {
+            const std::uint32_t i = b.i[q], k = b.k[q];
+            const real dist = b.d2[q];
+            const vec3<real> nrm = pose.normal(x[i]);
+            put_wall_lane(b, q, i, nrm, dist, vec3<real>(x[i] - dist * nrm), wv, ww, wc);
             if constexpr (has_history) {
-                if (fresh) b.zero_state(q);
-                else b.put_state(q, w.list.state[qq]);
+                if (b.fresh[q] != real(0)) b.zero_state(q);
+                else b.put_state(q, w.list.state[k]);
             }
             if (!uniform) b.put_coefficients(q, coeff(mat[i], w.material));
-            if (b.full()) flush();
         }
-        flush();
     }
 
     // ------------------------------------------------------------------ data
