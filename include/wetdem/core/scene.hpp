@@ -2578,6 +2578,8 @@ private:
     /// Scenes of at least this many particles prefetch the partners' lines in the pair pass
     /// (pair_rows): below it the columns stay in cache and the prefetches only cost.
     static constexpr std::size_t prefetch_min_particles = 32768;
+    /// How many active entries ahead pair_rows prefetches the partner's position.
+    static constexpr std::size_t prefetch_ahead = 32;
 
     active_entries& active_for(std::size_t slot, std::size_t lo, std::size_t hi) {
         active_entries& a = active_[slot].value;
@@ -2798,9 +2800,20 @@ private:
             w = store_.template data<field::angular_velocity>();
             tq = store_.template data<field::torque>();
         }
+        [[maybe_unused]] const char* state = nullptr;
+        if constexpr (has_history) state = reinterpret_cast<const char*>(pairs_.state.data());
         for (std::size_t q = 0; q < m; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
+            if constexpr (Prefetch) {
+                // the position of the partner prefetch_ahead entries on, and this entry's history
+                // (both its lines: it is read by complete_lanes and written by flush)
+                if (q + prefetch_ahead < m) WETDEM_PREFETCH(x + partner[ak[q + prefetch_ahead]], 0);
+                if constexpr (has_history) {
+                    WETDEM_PREFETCH(state + std::size_t(k) * sizeof(state_type), 1);
+                    WETDEM_PREFETCH(state + std::size_t(k) * sizeof(state_type) + (sizeof(state_type) - 1), 1);
+                }
+            }
             vec3<real> d = x[i] - x[j];
             if constexpr (periodic) d -= image_shift_[img[k]];
             real rs = r[i] + r[j];
