@@ -2768,8 +2768,10 @@ private:
     /// it touches: the touching test is unpredictable); the rest of a lane is gathered once the
     /// batch is full, for touching pairs only. Partners at or beyond `own` go to `cross`.
     /// `Prefetch`: each active entry asks for its partner's velocity, angular velocity, force and
-    /// torque lines, which complete_lanes and flush use once the batch is full (settle100k: the
-    /// contact phase 8 % faster; settle10k, whose columns fit in cache: 6 % slower, hence
+    /// torque lines and for its own history, which complete_lanes and flush use once the batch
+    /// is full, and for the position of the partner prefetch_ahead entries on (settle100k: the
+    /// partner lines made the contact phase 8 % faster, the history and the position ahead a
+    /// further 23 %; settle10k, whose columns fit in cache: 4-7 % slower, hence
     /// prefetch_min_particles).
     template <bool Cores, bool Prefetch>
     void pair_rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
