@@ -2749,6 +2749,16 @@ private:
         }
     }
 
+    /// Sets a list entry's closed byte to `touching` and returns 1 if the contact has just closed
+    /// (touching now, open at the last evaluation), else 0. In integer arithmetic: written as
+    /// `touching && !closed` it compiled to two branches on `closed`, as unpredictable as the
+    /// touching test (pair_rows, wall_rows).
+    static unsigned close_entry(std::uint8_t& closed, bool touching) noexcept {
+        const unsigned t = unsigned(touching), fresh = t & (1u ^ unsigned(closed));
+        closed = std::uint8_t(t);
+        return fresh;
+    }
+
     /// The pair rows, with the cores as the dry law's spheres of suspension pairs where the
     /// films are layers (film_contact::layer); a scene without suspensions compiles one kind.
     void rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
@@ -2838,12 +2848,8 @@ private:
             b.dy[n] = d[1];
             b.dz[n] = d[2];
             b.d2[n] = d2;
-            // fresh = touching and not closed before, in integer arithmetic: `touching && !was`
-            // compiled to two branches on `was`, as unpredictable as the touching test
-            const unsigned t = unsigned(touching), fresh = t & (1u ^ unsigned(closed[k]));
-            b.fresh[n] = real(int(fresh));
-            closed[k] = std::uint8_t(t);
-            n += int(t);
+            b.fresh[n] = real(int(close_entry(closed[k], touching)));
+            n += int(touching);
             if (n == batch_type::size) {
                 b.n = n;
                 complete_lanes<Cores>(b, uniform);
@@ -2968,13 +2974,11 @@ private:
         for (std::size_t qq = q0; qq < q1; ++qq) {
             const std::uint32_t i = cand[qq];
             const real dist = pose.distance(x[i]);
-            // a NaN distance does not touch (the state check reports it)
-            const unsigned touching = unsigned(dist < r[i]), fresh = touching & (1u ^ unsigned(closed[qq]));
-            closed[qq] = std::uint8_t(touching);
+            const bool touching = dist < r[i];  // a NaN distance does not touch (the state check reports it)
             b.i[n] = i;
             b.k[n] = std::uint32_t(qq);
             b.d2[n] = dist;
-            b.fresh[n] = real(int(fresh));
+            b.fresh[n] = real(int(close_entry(closed[qq], touching)));
             n += int(touching);
             if (n == batch_type::size) {
                 flush(n);
