@@ -11,6 +11,7 @@
 #   THREADS  [1]       wetdem threads (the peers run one MPI process)
 #   BUILD    [build]   wetdem build folder (examples/settle and examples/drum)
 #   PRECISION [double]
+#   BALANCE  [fixed]   wetdem's split of the contact passes over the threads (fixed|measured)
 #   DRUM_WALLS ["analytic mesh"]  wetdem's drum walls: the analytic cylinder and caps (as LAMMPS),
 #              and the peers' STL drum (as LIGGGHTS: gen_drum_stl.py), reported as drum10k-mesh
 # Needs lmp, liggghts, python3 (apt-get install lammps liggghts) and a Release build.
@@ -24,6 +25,7 @@ REPEATS="${REPEATS:-3}"
 THREADS="${THREADS:-1}"
 BUILD="${BUILD:-$here/build}"
 PRECISION="${PRECISION:-double}"
+BALANCE="${BALANCE:-fixed}"
 DRUM_WALLS="${DRUM_WALLS:-analytic mesh}"
 mkdir -p "$WORK"
 WORK="$(cd "$WORK" && pwd)"
@@ -56,7 +58,7 @@ for rep in $(seq 1 "$REPEATS"); do
     for v in $variants; do
       name="$scene"
       case "$scene" in
-        settle*) json=$("$BUILD/examples/settle" --data "$WORK/box$n.data" --threads "$THREADS" --precision "$PRECISION") ;;
+        settle*) json=$("$BUILD/examples/settle" --data "$WORK/box$n.data" --threads "$THREADS" --precision "$PRECISION" --balance "$BALANCE") ;;
         drum*) rd=$(awk '$1=="rdrum"{print $2}' "$WORK/drum$n.geom")
                ylo=$(awk '$1=="ylo"{print $2}' "$WORK/drum$n.geom")
                yhi=$(awk '$1=="yhi"{print $2}' "$WORK/drum$n.geom")
@@ -66,7 +68,7 @@ for rep in $(seq 1 "$REPEATS"); do
                  mesh=(--stl "$WORK/drum$n.stl"); name="$scene-mesh"
                fi
                json=$("$BUILD/examples/drum" --data "$WORK/drum${n}_bed.data" --drum-radius "$rd" --ylo "$ylo" \
-                      --yhi "$yhi" --steps 20000 --period 3.0 --threads "$THREADS" --precision "$PRECISION" "${mesh[@]}") ;;
+                      --yhi "$yhi" --steps 20000 --period 3.0 --threads "$THREADS" --precision "$PRECISION" --balance "$BALANCE" "${mesh[@]}") ;;
       esac
       echo "$json" > "$WORK/wetdem_${name}_run$rep.json"
       python3 - "$json" "$name" "$rep" "$THREADS" "$PRECISION" >> "$out" <<'PY'

@@ -313,6 +313,41 @@ TEST_CASE("threads: the threaded pair loop gives the serial result to round-off"
     MESSAGE("contact pass balance on 2 threads: " << two.contact_balance());
 }
 
+TEST_CASE("threads: a measured balance moves the split, not the result") {
+    // thread_balance::fixed repeats bit for bit on 2 threads; measured shares (timing-driven)
+    // still give the serial result to round-off, and stay shares (sum 1, none below a tenth
+    // of an equal share)
+    auto final_state = [](int threads, thread_balance b) {
+        scene<contact::hertz_mindlin<>, neighbour::verlet_list<>> s;
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
+        random_packing(s, m, 600, 0.02, 0.5e-3, 1.0e-3, 21, 0.0);
+        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_time_step(5e-6 * u::seconds);
+        s.set_thread_balance(b);
+        CHECK(s.get_thread_balance() == b);
+        run_on_threads(s, threads, 2000);
+        return std::pair(s.particles().column<field::position>(), s.thread_shares());
+    };
+    const auto [serial, one] = final_state(1, thread_balance::measured);
+    CHECK(one == std::vector<double>{1.0});
+    const auto [f1, fixed_shares] = final_state(2, thread_balance::fixed);
+    const auto [f2, fixed_again] = final_state(2, thread_balance::fixed);
+    CHECK(fixed_shares == std::vector<double>{0.5, 0.5});
+    bool same = f1.size() == f2.size();
+    for (std::size_t i = 0; same && i < f1.size(); ++i) same = (f1[i] - f2[i]).norm() == 0.0;
+    CHECK(same);
+    const auto [measured, shares] = final_state(2, thread_balance::measured);
+    REQUIRE(shares.size() == 2);
+    CHECK(shares[0] + shares[1] == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(std::min(shares[0], shares[1]) >= 0.05);
+    double worst = 0;
+    for (std::size_t i = 0; i < serial.size(); ++i) worst = std::max(worst, (serial[i] - measured[i]).norm());
+    MESSAGE("measured shares " << shares[0] << ", " << shares[1] << "; largest position difference from the serial run: " << worst << " m");
+    CHECK(worst < 1e-9);
+}
+
 namespace {
 bool mentions(const std::string& msg, std::initializer_list<const char*> words) {
     for (const char* w : words)

@@ -32,6 +32,8 @@ Peer scene (drum10k, same physics as in.drum.lmp):
   --ylo Y --yhi Y      end caps (m, default: box y-bounds minus/plus the same margin)
   --steps N            time steps (default 20000)
   --threads T          threads of the parallel passes (default 1)
+  --balance B          fixed|measured: the threads' split of the contact passes (default fixed;
+                       measured follows each thread's measured speed: thread_balance)
   --stl FILE           the drum as a triangle mesh (../shared/peers/gen_drum_stl.py, as LIGGGHTS
                        runs it) instead of the analytic cylinder and caps
 
@@ -43,7 +45,8 @@ JSON keys with --data: particles, steps, loop_seconds, particle_steps_per_second
 kinetic_energy (J), mean_contacts, drive_torque (N m about +y at the end), rebuilds, threads,
 walls ("analytic" or "mesh"), time_shares (fractions of the loop: integrate, neighbours,
 contacts, meshes), contact_thread_balance (with threads: the contact passes' mean working time
-of a thread over the slowest's; 1 on one thread).
+of a thread over the slowest's; 1 on one thread), balance, thread_shares (each thread's share of
+the contact passes' work at the end).
 )";
 
 struct setup {
@@ -77,7 +80,7 @@ using drum_scene = wetdem::scene<wetdem::precision<Real>, wetdem::contact::hertz
 
 template <class Real>
 int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threads, std::optional<double> dt,
-             const std::string& stl) {
+             const std::string& stl, wetdem::thread_balance balance) {
     using namespace wetdem;
     namespace u = wetdem::units;
     drum_scene<Real> s;
@@ -99,6 +102,7 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
     s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
     s.set_time_step(dt.value_or(5.0e-6) * u::seconds);
     s.neighbour_search().set_skin(0.2e-3 * u::metres);
+    s.set_thread_balance(balance);
     set_threads(threads);
     s.prepare();
     s.reset_phase_seconds();
@@ -118,7 +122,9 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
         .add("threads", max_threads())
         .add("walls", stl.empty() ? "analytic" : "mesh")
         .add_raw("time_shares", wetdem::examples::time_shares(s.phase_seconds(), secs))
-        .add("contact_thread_balance", s.phase_seconds().contact_balance());
+        .add("contact_thread_balance", s.phase_seconds().contact_balance())
+        .add("balance", std::string(balance == thread_balance::measured ? "measured" : "fixed"))
+        .add_raw("thread_shares", wetdem::examples::thread_shares(s.thread_shares()));
     std::cout << j.str() << std::endl;
     return 0;
 }
@@ -187,7 +193,7 @@ int run_demo(const wetdem::examples::cli& args) {
 int main(int argc, char** argv) {
     wetdem::examples::cli args(argc, argv, help,
                                {"out", "particle-radius", "fill", "time", "settle", "frames", "data", "drum-radius",
-                                "ylo", "yhi", "steps", "threads", "period", "dt", "precision", "stl"});
+                                "ylo", "yhi", "steps", "threads", "period", "dt", "precision", "stl", "balance"});
     try {
         const bool single = args.text("precision", "double") == "float";
         if (!args.has("data")) return single ? run_demo<float>(args) : run_demo<double>(args);
@@ -201,8 +207,11 @@ int main(int argc, char** argv) {
         const long steps = args.integer("steps", 20000);
         const int threads = int(args.integer("threads", 1));
         const std::string stl = args.text("stl", "");
-        return single ? run_peer<float>(data, d, steps, threads, args.number("dt"), stl)
-                      : run_peer<double>(data, d, steps, threads, args.number("dt"), stl);
+        const std::string bal = args.text("balance", "fixed");
+        if (bal != "fixed" && bal != "measured") args.fail("--balance must be fixed or measured, got '" + bal + "'");
+        const auto balance = bal == "measured" ? wetdem::thread_balance::measured : wetdem::thread_balance::fixed;
+        return single ? run_peer<float>(data, d, steps, threads, args.number("dt"), stl, balance)
+                      : run_peer<double>(data, d, steps, threads, args.number("dt"), stl, balance);
     } catch (const std::exception& e) {
         std::cerr << e.what() << "\n";
         return 1;

@@ -18,6 +18,9 @@ gen_packing.py box N FILE) and prints one JSON object.
   --data FILE          packing; the box bounds in its header are the six walls
   --steps N            time steps (default 15000)
   --threads T          threads of the parallel passes (default 1)
+  --balance B          fixed|measured: the threads' split of the contact passes (default fixed:
+                       by the work estimate, runs repeat bit for bit; measured: follows each
+                       thread's measured speed, for cores of unequal speed; thread_balance)
   --precision P        double|float (default double)
   --vtu DIR            write the end state as DIR/settle_000000.vtu (+ .pvd)
   --sort-interval K    reorder particles spatially every K list builds (default 10, 0 = never)
@@ -32,12 +35,13 @@ kinetic_energy (translational, J, at the end), mean_contacts (particle-particle 
 particle at the end, as LAMMPS' contact/atom), rebuilds (neighbour-list builds), threads,
 list_entries_per_particle, precision, time_shares (fractions of the loop: integrate,
 neighbours, contacts, meshes, bridges, transfer), contact_thread_balance (with threads: the
-contact passes' mean working time of a thread over the slowest's; 1 on one thread).
+contact passes' mean working time of a thread over the slowest's; 1 on one thread), balance,
+thread_shares (each thread's share of the contact passes' work at the end).
 )";
 
 template <class Real>
 int run(const wetdem::io::lammps_data& data, long steps, int threads, const std::string& vtu, long sort,
-        double skin) {
+        double skin, wetdem::thread_balance balance) {
     using namespace wetdem;
     namespace u = wetdem::units;
     using scene_t = scene<precision<Real>, contact::hertz_mindlin<>, integrate::velocity_verlet<>,
@@ -62,6 +66,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
     s.set_time_step(5.0e-6 * u::seconds);
     s.neighbour_search().set_skin(skin * u::metres);
     s.set_sort_interval(std::size_t(sort));
+    s.set_thread_balance(balance);
     set_threads(threads);
     s.prepare();
     const auto t0 = std::chrono::steady_clock::now();
@@ -80,14 +85,16 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
         .add("threads", max_threads())
         .add("precision", std::string(sizeof(Real) == 4 ? "float" : "double"))
         .add_raw("time_shares", examples::time_shares(s.phase_seconds(), secs))
-        .add("contact_thread_balance", s.phase_seconds().contact_balance());
+        .add("contact_thread_balance", s.phase_seconds().contact_balance())
+        .add("balance", std::string(balance == thread_balance::measured ? "measured" : "fixed"))
+        .add_raw("thread_shares", examples::thread_shares(s.thread_shares()));
     std::cout << j.str() << std::endl;
     return 0;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-    wetdem::examples::cli args(argc, argv, help, {"data", "steps", "threads", "precision", "vtu", "sort-interval", "skin"});
+    wetdem::examples::cli args(argc, argv, help, {"data", "steps", "threads", "precision", "vtu", "sort-interval", "skin", "balance"});
     try {
         if (!args.has("data")) args.fail("--data is required");
         const auto data = wetdem::io::read_lammps_data(*args.text("data"));
@@ -99,9 +106,12 @@ int main(int argc, char** argv) {
         const long sort = args.integer("sort-interval", 10);
         if (sort < 0) args.fail("--sort-interval must be >= 0");
         const double skin = args.number("skin", 2e-4);
-        if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""), sort, skin);
+        const std::string bal = args.text("balance", "fixed");
+        if (bal != "fixed" && bal != "measured") args.fail("--balance must be fixed or measured, got '" + bal + "'");
+        const auto balance = bal == "measured" ? wetdem::thread_balance::measured : wetdem::thread_balance::fixed;
+        if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""), sort, skin, balance);
         if (prec != "double") args.fail("--precision must be double or float");
-        return run<double>(data, steps, threads, args.text("vtu", ""), sort, skin);
+        return run<double>(data, steps, threads, args.text("vtu", ""), sort, skin, balance);
     } catch (const std::exception& e) {
         std::cerr << e.what() << "\n";
         return 1;

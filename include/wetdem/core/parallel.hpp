@@ -23,6 +23,20 @@ struct alignas(64) thread_slot {
     T value{};
 };
 
+/// How a scene's threaded contact and bridge passes split the particles over the threads
+/// (scene::set_thread_balance).
+enum class thread_balance {
+    /// Ranges of equal shares of the rows' work estimate: the same split in every run, so a run
+    /// on k threads repeats bit for bit.
+    fixed,
+    /// Shares that follow each thread's measured speed: at every list build a thread's share
+    /// moves halfway to its work per second over the passes since the last build, as a fraction
+    /// of all the threads'. For cores that run at different speeds (a virtual machine whose
+    /// host runs other work beside one of its cores). The split then depends on the timings:
+    /// runs on k threads differ by round-off (as runs on different thread counts do).
+    measured
+};
+
 /// True when a loop over n particles should run on several threads.
 inline bool use_threads(std::size_t n) noexcept { return n >= parallel_min_particles && max_threads() > 1; }
 

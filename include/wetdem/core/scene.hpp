@@ -478,6 +478,14 @@ public:
         prepared_ = false;
     }
 
+    /// How the threaded contact and bridge passes split the particles (thread_balance: fixed,
+    /// the default, or measured).
+    void set_thread_balance(thread_balance b) noexcept { balance_ = b; }
+    thread_balance get_thread_balance() const noexcept { return balance_; }
+    /// Each thread's share of the rows' work estimate in the threaded passes since the last list
+    /// build (sum 1; equal shares under thread_balance::fixed; one entry of 1 without threads).
+    const std::vector<double>& thread_shares() const noexcept { return shares_; }
+
     /// Reorder particles along the neighbour grid every `rebuilds` list builds (0: never).
     void set_sort_interval(std::size_t rebuilds) { sort_interval_ = rebuilds; }
 
@@ -1352,6 +1360,7 @@ private:
     /// the floor; split by entries alone, their thread finished last (2 threads on settle10k).
     void weigh_rows() {
         const std::size_t n = store_.size();
+        update_thread_shares();
         row_cost_.clear();
         if (!use_threads(n)) return;
         row_cost_.resize(n + 1);
@@ -1371,6 +1380,37 @@ private:
         candidates(planes_);
         candidates(cylinders_);
         for (std::size_t i = 0; i < n; ++i) row_cost_[i + 1] += row_cost_[i];
+    }
+
+    /// The threads' shares for the lists just built (weigh_rows, before it replaces the
+    /// estimate of the last build): under thread_balance::measured thread t's share moves
+    /// halfway to r_t / sum_u r_u, r_t = (its range's work estimate) / (its working seconds in
+    /// the contact passes since that build), at least a tenth of an equal share; equal shares
+    /// otherwise, and when the thread count changed.
+    void update_thread_shares() {
+        const std::size_t n = store_.size();
+        const std::size_t k = use_threads(n) ? std::size_t(std::max(1, max_threads())) : 1;
+        const bool keep = balance_ == thread_balance::measured && k > 1 && shares_.size() == k;
+        if (keep && busy_sum_.size() == k && row_cost_.size() == n + 1) {
+            std::vector<double> rate(k);
+            double total = 0;
+            for (std::size_t t = 0; t < k; ++t) {
+                const double work = double(row_cost_[first_row_of(t + 1, k, n)] - row_cost_[first_row_of(t, k, n)]);
+                rate[t] = busy_sum_[t] > 0 ? work / busy_sum_[t] : 0.0;
+                total += rate[t];
+            }
+            if (total > 0 && std::isfinite(total)) {
+                double sum = 0;
+                for (std::size_t t = 0; t < k; ++t) {
+                    shares_[t] = std::max(0.1 / double(k), 0.5 * shares_[t] + 0.5 * rate[t] / total);
+                    sum += shares_[t];
+                }
+                for (auto& x : shares_) x /= sum;
+            }
+        } else if (!keep) {
+            shares_.assign(k, 1.0 / double(k));
+        }
+        busy_sum_.assign(k, 0.0);
     }
 
     /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them in an
@@ -2531,13 +2571,20 @@ private:
     }
 
     /// First row of part `part` of `parts` contiguous ranges of rows [0, n) holding equal shares
-    /// of the rows' work estimate (weigh_rows; of the list entries where there is none): the
-    /// ranges the threaded pair and bridge passes own.
+    /// of the rows' work estimate (weigh_rows; of the list entries where there is none), or
+    /// under thread_balance::measured the threads' shares_: the ranges the threaded pair and
+    /// bridge passes own.
     std::size_t first_row_of(std::size_t part, std::size_t parts, std::size_t n) const noexcept {
         if (part == 0) return 0;
         if (part == parts) return n;
+        const bool weighted = balance_ == thread_balance::measured && shares_.size() == parts;
         auto split = [&](const auto& prefix) {  // prefix[i]: the work of rows [0, i)
-            const auto want = std::uint64_t(prefix[n]) * part / parts;
+            auto want = std::uint64_t(prefix[n]) * part / parts;
+            if (weighted) {
+                double below = 0;
+                for (std::size_t u = 0; u < part; ++u) below += shares_[u];
+                want = std::uint64_t(double(prefix[n]) * below);
+            }
             return std::size_t(std::lower_bound(prefix.begin(), prefix.begin() + std::ptrdiff_t(n), want) - prefix.begin());
         };
         return row_cost_.size() == n + 1 ? split(row_cost_) : split(pairs_.topo.row);
@@ -2668,9 +2715,11 @@ private:
             busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
         });
         double most = 0, sum = 0;
+        const bool measuring = busy_sum_.size() == used;
         for (std::size_t u = 0; u < used; ++u) {
             most = std::max(most, busy_[u].value);
             sum += busy_[u].value;
+            if (measuring) busy_sum_[u] += busy_[u].value;
         }
         phase_.contact_busy_max += most;
         phase_.contact_busy_mean += sum / double(used);
@@ -3113,6 +3162,9 @@ private:
     std::vector<float> gap_scratch_;
     std::vector<thread_slot<outside_partners>> outside_;  ///< prefetch_outside_partners(), per thread
     std::vector<thread_slot<double>> busy_;  ///< each thread's working seconds in the last threaded contact pass
+    thread_balance balance_ = thread_balance::fixed;
+    std::vector<double> shares_{1.0};   ///< the threads' shares of the rows' work (update_thread_shares)
+    std::vector<double> busy_sum_;      ///< each thread's contact-pass working seconds since the last build
     std::vector<std::uint64_t> row_cost_;  ///< prefix of the rows' work estimate (weigh_rows); empty: by entries
     using clock = std::chrono::steady_clock;
     phase_times phase_{};
