@@ -553,6 +553,20 @@ TEST_CASE("parallel_for and parallel_max_blocks on three threads: every index on
     CHECK(parallel_max_blocks<double>(v.size(), 16, blocks) == *std::max_element(v.begin(), v.end()));
     v[999] = std::nan("");
     CHECK(std::isnan(parallel_max_blocks<double>(v.size(), 16, blocks)));
+    // unequal loop shares (thread_balance::measured publishes them): still every index once and
+    // the serial maximum; the parts follow the shares; shares for another thread count are ignored
+    v[999] = 0.5;
+    set_loop_shares({0.2, 0.5, 0.3});
+    CHECK(part_begin(1000, 1, 3) == 200);
+    CHECK(part_begin(1000, 2, 3) == 700);
+    CHECK(part_begin(1000, 3, 3) == 1000);
+    CHECK(part_begin(1000, 1, 2) == 500);
+    std::fill(hits.begin(), hits.end(), 0);
+    parallel_for(hits.size(), [&](std::size_t i) { hits[i] += 1; });
+    CHECK(std::all_of(hits.begin(), hits.end(), [](int h) { return h == 1; }));
+    CHECK(parallel_max_blocks<double>(v.size(), 16, blocks) == *std::max_element(v.begin(), v.end()));
+    clear_loop_shares();
+    CHECK(part_begin(1000, 1, 3) == 333);
     parallel_min_particles = keep;
     set_threads(1);
 }

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <vector>
 
 #include "../config.hpp"
 #include "thread_team.hpp"
@@ -37,15 +38,46 @@ enum class thread_balance {
     measured
 };
 
+namespace detail {
+/// The particle loops' split (set_loop_shares): empty, or for k threads k + 1 increasing bounds
+/// from 0 to 1.
+inline std::vector<double> loop_bounds;
+}  // namespace detail
+
+/// The particle loops whose result does not depend on their split (part_begin) give thread t
+/// the fraction shares[t] of the particles. A scene under thread_balance::measured publishes
+/// its threads' measured shares here at each list build; shares for another thread count than
+/// the team's are ignored. Call only between passes.
+inline void set_loop_shares(const std::vector<double>& shares) {
+    auto& b = detail::loop_bounds;
+    b.assign(shares.size() + 1, 0.0);
+    for (std::size_t t = 0; t < shares.size(); ++t) b[t + 1] = b[t] + shares[t];
+    for (auto& x : b) x /= b.back();
+}
+/// Back to equal parts (n t / k).
+inline void clear_loop_shares() noexcept { detail::loop_bounds.clear(); }
+
+/// First index of thread t's part of [0, n) on k threads: n t / k, or n times the shares of
+/// the threads below t where set_loop_shares gave shares for k threads. Only for loops whose
+/// result is the same for any split (each index written once, a maximum).
+inline std::size_t part_begin(std::size_t n, std::size_t t, std::size_t k) noexcept {
+    if (t == 0) return 0;
+    if (t >= k) return n;
+    const auto& b = detail::loop_bounds;
+    if (b.size() != k + 1) return n * t / k;
+    return std::min(n, std::size_t(double(n) * b[t]));
+}
+
 /// True when a loop over n particles should run on several threads.
 inline bool use_threads(std::size_t n) noexcept { return n >= parallel_min_particles && max_threads() > 1; }
 
-/// f(i) for i in [0, n); with threads, thread t of k takes [n t / k, n (t + 1) / k).
+/// f(i) for i in [0, n); with threads, thread t of k takes [part_begin(n, t, k),
+/// part_begin(n, t + 1, k)) (n t / k unless loop shares are set).
 template <class F>
 inline void parallel_for(std::size_t n, F&& f) {
     if (use_threads(n)) {
         parallel_region([&](std::size_t t, std::size_t k) {
-            for (std::size_t i = n * t / k, e = n * (t + 1) / k; i < e; ++i) f(i);
+            for (std::size_t i = part_begin(n, t, k), e = part_begin(n, t + 1, k); i < e; ++i) f(i);
         });
         return;
     }
@@ -98,7 +130,7 @@ T max_blocks(std::size_t n, std::size_t block, std::size_t b0, std::size_t b1, F
 /// max over the blocks [i0, i1) of [0, n) (each at most `block` long, in order) of
 /// f(i0, i1), a value >= 0 or NaN; NaN if any block gives NaN. Blocks let a loop run as a few
 /// short passes that each vectorise, with the data still in the first-level cache. With
-/// threads, thread t of k takes the blocks [nb t / k, nb (t + 1) / k).
+/// threads, thread t of k takes the blocks [part_begin(nb, t, k), part_begin(nb, t + 1, k)).
 template <class T, class F>
 inline T parallel_max_blocks(std::size_t n, std::size_t block, const F& f) {
     const std::size_t nb = (n + block - 1) / block;
@@ -106,7 +138,7 @@ inline T parallel_max_blocks(std::size_t n, std::size_t block, const F& f) {
         // one atomic max per thread (a max does not depend on the order)
         std::atomic<decltype(magnitude_bits(T(0)))> worst{0};
         parallel_region([&](std::size_t t, std::size_t k) {
-            const auto v = magnitude_bits(max_blocks<T>(n, block, nb * t / k, nb * (t + 1) / k, f));
+            const auto v = magnitude_bits(max_blocks<T>(n, block, part_begin(nb, t, k), part_begin(nb, t + 1, k), f));
             for (auto w = worst.load(std::memory_order_relaxed); v > w && !worst.compare_exchange_weak(w, v, std::memory_order_relaxed);) {
             }
         });

@@ -1386,7 +1386,8 @@ private:
     /// estimate of the last build): under thread_balance::measured thread t's share moves
     /// halfway to r_t / sum_u r_u, r_t = (its range's work estimate) / (its working seconds in
     /// the contact passes since that build), at least a tenth of an equal share; equal shares
-    /// otherwise, and when the thread count changed.
+    /// otherwise, and when the thread count changed. The shares are published for the particle
+    /// loops too (set_loop_shares; cleared under fixed).
     void update_thread_shares() {
         const std::size_t n = store_.size();
         const std::size_t k = use_threads(n) ? std::size_t(std::max(1, max_threads())) : 1;
@@ -1411,6 +1412,9 @@ private:
             shares_.assign(k, 1.0 / double(k));
         }
         busy_sum_.assign(k, 0.0);
+        // the particle loops (the advance, the list build) follow the same shares
+        if (balance_ == thread_balance::measured && k > 1) set_loop_shares(shares_);
+        else clear_loop_shares();
     }
 
     /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them in an
@@ -1458,7 +1462,7 @@ private:
         if (build_slots_.size() < nt) build_slots_.resize(nt);
         const real reach = real(search_.skin() + interaction_range());
         auto pass = [&](std::size_t t, std::size_t k) {
-            const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
+            const std::size_t lo = part_begin(n, t, k), hi = part_begin(n, t + 1, k);
             auto& slot = build_slots_[t].value;
             const auto* x = store_.template data<field::position>();
             const auto* r = store_.template data<field::radius>();
@@ -2659,10 +2663,11 @@ private:
     };
 
     /// Pair and wall forces. With threads, one parallel region: thread t owns a contiguous range
-    /// of the (spatially sorted) particles holding an equal share of the list entries. Pairs
-    /// inside the range scatter directly; pairs whose partner lies beyond it (a surface) are set
-    /// aside and applied by the partner's owner after a barrier; each thread then treats the wall
-    /// candidates of its own range. No atomics, a fixed order for a given thread count.
+    /// of the (spatially sorted) particles holding its share of the rows' work estimate (pairs
+    /// and wall candidates: weigh_rows). Pairs inside the range scatter directly; pairs whose
+    /// partner lies beyond it (a surface) are set aside; each thread treats the wall candidates
+    /// of its own range, and after a barrier applies the shares set aside for its particles. No
+    /// atomics, a fixed order for a given thread count (and split: thread_balance).
     void contact_forces(double t) {
         const std::size_t n = store_.size();
         const std::size_t nw = walls_.size();
@@ -2702,6 +2707,9 @@ private:
             cross_[id].value.clear();
             prefetch_outside_partners(outside_[id].value, lo, hi);
             rows(lo, hi, hi, *batches_[id], &cross_[id].value);
+            // the walls before the barrier: the split (weigh_rows) balances rows and walls
+            // together, and only the other threads' shares wait for it
+            wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
             const auto arrived = clock::now();
             team_barrier();
             const auto resumed = clock::now();
@@ -2711,7 +2719,6 @@ private:
                         f[c.j] -= c.f;
                         if constexpr (rotating) tq[c.j] += c.tau;
                     }
-            wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
             busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
         });
         double most = 0, sum = 0;

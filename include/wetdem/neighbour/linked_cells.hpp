@@ -57,7 +57,7 @@ struct linked_cells : rebuilt_every_step {
                 if (t == 0) used = k;
                 vec3<T> l = lo, h = hi;
                 T rm = 0;
-                bounds(n * t / k, n * (t + 1) / k, l, h, rm);
+                bounds(part_begin(n, t, k), part_begin(n, t + 1, k), l, h, rm);
                 auto& e = extents_[t].value;
                 for (int d = 0; d < 3; ++d) {
                     e[std::size_t(d)] = double(l[d]);
@@ -125,7 +125,7 @@ struct linked_cells : rebuilt_every_step {
         }
         parts_.resize(std::size_t(nt));
         parallel_region([&](std::size_t t, std::size_t k) {
-            const std::size_t lo = n * t / k, hi = n * (t + 1) / k;
+            const std::size_t lo = part_begin(n, t, k), hi = part_begin(n, t + 1, k);
             auto& mine = parts_[t].value;
             mine.part.clear();
             rows(s, extra, lo, hi, out.row.data(), mine.part, mine.buf);
@@ -134,7 +134,7 @@ struct linked_cells : rebuilt_every_step {
                 // row[] holds per-block offsets: shift each block by the entries before it
                 std::uint32_t base = 0;
                 for (std::size_t u = 0; u < k; ++u) {
-                    const std::size_t b0 = n * u / k, b1 = n * (u + 1) / k;
+                    const std::size_t b0 = part_begin(n, u, k), b1 = part_begin(n, u + 1, k);
                     for (std::size_t i = b0 + 1; i <= b1; ++i) out.row[i] += base;
                     base += std::uint32_t(parts_[u].value.part.size());
                 }
