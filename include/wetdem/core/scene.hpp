@@ -2556,6 +2556,10 @@ private:
         auto* f = store_.template data<field::force>();
         [[maybe_unused]] vec3<real>* tq = nullptr;  // in a local, as in flush()
         if constexpr (rotating) tq = store_.template data<field::torque>();
+        // the wall's sums in locals (the same additions in the same order): through the
+        // references every contact stored them, as f[i] might alias them, and on two threads
+        // one thread's last wall shared a cache line with the other's first (drum10k)
+        Eigen::Vector3d sf = fw, st = tw;
         for (int q = 0; q < b.n; ++q) {
             const std::uint32_t i = b.i[q];
             const vec3<real> fq(b.f[0][q], b.f[1][q], b.f[2][q]);
@@ -2567,10 +2571,12 @@ private:
                 tq[i] += vec3<real>(b.ti[0][q], b.ti[1][q], b.ti[2][q]);
                 twq -= vec3<real>(b.tj[0][q], b.tj[1][q], b.tj[2][q]);
             }
-            fw -= fq.template cast<double>().eigen();
-            tw += twq.template cast<double>().eigen();
+            sf -= fq.template cast<double>().eigen();
+            st += twq.template cast<double>().eigen();
             keep(q);
         }
+        fw = sf;
+        tw = st;
         b.n = 0;
     }
 
@@ -2693,7 +2699,9 @@ private:
         const std::size_t nt = std::size_t(max_threads());
         while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
         cross_.resize(nt);
-        wall_sums_.assign(nt * nw, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+        // each thread's sums nw + 2 apart: a gap of 96 bytes, so no cache line holds two threads'
+        const std::size_t stride = nw + 2;
+        wall_sums_.assign(nt * stride, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
         auto* f = store_.template data<field::force>();
         [[maybe_unused]] vec3<real>* tq = nullptr;
         if constexpr (rotating) tq = store_.template data<field::torque>();
@@ -2709,7 +2717,7 @@ private:
             rows(lo, hi, hi, *batches_[id], &cross_[id].value);
             // the walls before the barrier: the split (weigh_rows) balances rows and walls
             // together, and only the other threads' shares wait for it
-            wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * nw);
+            wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * stride);
             const auto arrived = clock::now();
             team_barrier();
             const auto resumed = clock::now();
@@ -2790,11 +2798,12 @@ private:
 
     void collect_wall_sums(std::size_t threads) {
         const std::size_t nw = walls_.size();
+        const std::size_t stride = threads > 1 ? nw + 2 : nw;  // as contact_forces laid them out
         for (std::size_t w = 0; w < nw; ++w) {
             Eigen::Vector3d fs = Eigen::Vector3d::Zero(), ts = Eigen::Vector3d::Zero();
             for (std::size_t t = 0; t < threads; ++t) {
-                fs += wall_sums_[t * nw + w].first;
-                ts += wall_sums_[t * nw + w].second;
+                fs += wall_sums_[t * stride + w].first;
+                ts += wall_sums_[t * stride + w].second;
             }
             const auto& ref = walls_[w];
             if (ref.k == kind::mesh) continue;  // summed by mesh_pass()
