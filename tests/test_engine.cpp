@@ -284,15 +284,23 @@ TEST_CASE("walls: a sphere on top of a shaft (outer cylinder), and a moving plan
     }
 }
 
+namespace {
+/// The thread tests' scene: 600 polydisperse glass spheres falling onto a plane.
+using threads_scene = scene<contact::hertz_mindlin<>, neighbour::verlet_list<>>;
+void fill_threads_scene(threads_scene& s) {
+    const auto m = s.add_material(glass);
+    s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
+    random_packing(s, m, 600, 0.02, 0.5e-3, 1.0e-3, 21, 0.0);
+    s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
+    s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+    s.set_time_step(5e-6 * u::seconds);
+}
+}  // namespace
+
 TEST_CASE("threads: the threaded pair loop gives the serial result to round-off") {
     auto final_state = [](int threads) {
-        scene<contact::hertz_mindlin<>, neighbour::verlet_list<>> s;
-        const auto m = s.add_material(glass);
-        s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
-        random_packing(s, m, 600, 0.02, 0.5e-3, 1.0e-3, 21, 0.0);
-        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
-        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
-        s.set_time_step(5e-6 * u::seconds);
+        threads_scene s;
+        fill_threads_scene(s);
         run_on_threads(s, threads, 2000);
         return std::pair(s.particles().column<field::position>(), s.phase_seconds());
     };
@@ -318,13 +326,8 @@ TEST_CASE("threads: a measured balance moves the split, not the result") {
     // still give the serial result to round-off, and stay shares (sum 1, none below a tenth
     // of an equal share)
     auto final_state = [](int threads, thread_balance b) {
-        scene<contact::hertz_mindlin<>, neighbour::verlet_list<>> s;
-        const auto m = s.add_material(glass);
-        s.set_default_interaction({.restitution = 0.5, .friction = 0.5});
-        random_packing(s, m, 600, 0.02, 0.5e-3, 1.0e-3, 21, 0.0);
-        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
-        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
-        s.set_time_step(5e-6 * u::seconds);
+        threads_scene s;
+        fill_threads_scene(s);
         s.set_thread_balance(b);
         CHECK(s.get_thread_balance() == b);
         run_on_threads(s, threads, 2000);
