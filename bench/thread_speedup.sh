@@ -24,15 +24,15 @@ command -v taskset > /dev/null || { echo "taskset not found (util-linux)"; exit 
 mkdir -p "$WORK"
 data="$WORK/box$N.data"
 [ -s "$data" ] || python3 "$PEERS/gen_packing.py" box "$N" "$data" > /dev/null
-settle() { "$BUILD/examples/settle" --data "$data" --steps "$STEPS" "$@"; }
+settle=("$BUILD/examples/settle" --data "$data" --steps "$STEPS")
 field() { python3 -c "import json,sys; print(json.loads(sys.argv[1])[sys.argv[2]])" "$1" "$2"; }
 printf '%-6s %-9s %-9s %-9s %-9s | %-28s | %-28s\n' round t1_core0 t1_core1 t2_fixed t2_meas \
   "fixed: fast/capacity/slow" "measured: fast/capacity/slow"
 for r in $(seq 1 "$ROUNDS"); do
-  a=$(field "$(taskset -c 0 "$BUILD/examples/settle" --data "$data" --steps "$STEPS")" loop_seconds)
-  b=$(field "$(taskset -c 1 "$BUILD/examples/settle" --data "$data" --steps "$STEPS")" loop_seconds)
-  f=$(field "$(settle --threads 2 --balance fixed)" loop_seconds)
-  m=$(field "$(settle --threads 2 --balance measured)" loop_seconds)
+  a=$(field "$(taskset -c 0 "${settle[@]}")" loop_seconds)
+  b=$(field "$(taskset -c 1 "${settle[@]}")" loop_seconds)
+  f=$(field "$("${settle[@]}" --threads 2 --balance fixed)" loop_seconds)
+  m=$(field "$("${settle[@]}" --threads 2 --balance measured)" loop_seconds)
   python3 - "$r" "$a" "$b" "$f" "$m" <<'PY'
 import sys
 r, a, b, f, m = sys.argv[1], *map(float, sys.argv[2:])

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <sstream>
 #include <string>
-#include <vector>
 
 namespace wetdem::examples {
 
@@ -17,15 +16,6 @@ std::string time_shares(const Phases& p, double of) {
     o << "{\"integrate\": " << p.integrate / t << ", \"neighbours\": " << p.neighbours / t
       << ", \"contacts\": " << p.contacts / t << ", \"meshes\": " << p.meshes / t << ", \"bridges\": " << p.bridges / t
       << ", \"transfer\": " << p.transfer / t << "}";
-    return o.str();
-}
-
-/// The threads' shares of the contact passes' work (scene::thread_shares()) as a JSON array.
-inline std::string thread_shares(const std::vector<double>& shares) {
-    std::ostringstream o;
-    o << "[";
-    for (std::size_t t = 0; t < shares.size(); ++t) o << (t ? ", " : "") << shares[t];
-    o << "]";
     return o.str();
 }
 

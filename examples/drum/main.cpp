@@ -13,6 +13,7 @@
 
 #include "../common/cli.hpp"
 #include "../common/phases.hpp"
+#include "../common/threads.hpp"
 
 namespace {
 const char* help = R"(usage: drum [options]
@@ -123,7 +124,7 @@ int run_peer(const wetdem::io::lammps_data& data, setup d, long steps, int threa
         .add("walls", stl.empty() ? "analytic" : "mesh")
         .add_raw("time_shares", wetdem::examples::time_shares(s.phase_seconds(), secs))
         .add("contact_thread_balance", s.phase_seconds().contact_balance())
-        .add("balance", std::string(balance == thread_balance::measured ? "measured" : "fixed"))
+        .add("balance", wetdem::examples::balance_name(balance))
         .add_raw("thread_shares", wetdem::examples::thread_shares(s.thread_shares()));
     std::cout << j.str() << std::endl;
     return 0;
@@ -207,9 +208,7 @@ int main(int argc, char** argv) {
         const long steps = args.integer("steps", 20000);
         const int threads = int(args.integer("threads", 1));
         const std::string stl = args.text("stl", "");
-        const std::string bal = args.text("balance", "fixed");
-        if (bal != "fixed" && bal != "measured") args.fail("--balance must be fixed or measured, got '" + bal + "'");
-        const auto balance = bal == "measured" ? wetdem::thread_balance::measured : wetdem::thread_balance::fixed;
+        const auto balance = wetdem::examples::balance_option(args);
         return single ? run_peer<float>(data, d, steps, threads, args.number("dt"), stl, balance)
                       : run_peer<double>(data, d, steps, threads, args.number("dt"), stl, balance);
     } catch (const std::exception& e) {

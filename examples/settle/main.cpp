@@ -8,6 +8,7 @@
 
 #include "../common/cli.hpp"
 #include "../common/phases.hpp"
+#include "../common/threads.hpp"
 
 namespace {
 const char* help = R"(usage: settle --data FILE [options]
@@ -86,7 +87,7 @@ int run(const wetdem::io::lammps_data& data, long steps, int threads, const std:
         .add("precision", std::string(sizeof(Real) == 4 ? "float" : "double"))
         .add_raw("time_shares", examples::time_shares(s.phase_seconds(), secs))
         .add("contact_thread_balance", s.phase_seconds().contact_balance())
-        .add("balance", std::string(balance == thread_balance::measured ? "measured" : "fixed"))
+        .add("balance", examples::balance_name(balance))
         .add_raw("thread_shares", examples::thread_shares(s.thread_shares()));
     std::cout << j.str() << std::endl;
     return 0;
@@ -106,9 +107,7 @@ int main(int argc, char** argv) {
         const long sort = args.integer("sort-interval", 10);
         if (sort < 0) args.fail("--sort-interval must be >= 0");
         const double skin = args.number("skin", 2e-4);
-        const std::string bal = args.text("balance", "fixed");
-        if (bal != "fixed" && bal != "measured") args.fail("--balance must be fixed or measured, got '" + bal + "'");
-        const auto balance = bal == "measured" ? wetdem::thread_balance::measured : wetdem::thread_balance::fixed;
+        const auto balance = wetdem::examples::balance_option(args);
         if (prec == "float") return run<float>(data, steps, threads, args.text("vtu", ""), sort, skin, balance);
         if (prec != "double") args.fail("--precision must be double or float");
         return run<double>(data, steps, threads, args.text("vtu", ""), sort, skin, balance);

@@ -1391,7 +1391,8 @@ private:
     void update_thread_shares() {
         const std::size_t n = store_.size();
         const std::size_t k = use_threads(n) ? std::size_t(std::max(1, max_threads())) : 1;
-        const bool keep = balance_ == thread_balance::measured && k > 1 && shares_.size() == k;
+        const bool measured = balance_ == thread_balance::measured && k > 1;
+        const bool keep = measured && shares_.size() == k;
         if (keep && busy_sum_.size() == k && row_cost_.size() == n + 1) {
             std::vector<double> rate(k);
             double total = 0;
@@ -1413,7 +1414,7 @@ private:
         }
         busy_sum_.assign(k, 0.0);
         // the particle loops (the advance, the list build) follow the same shares
-        if (balance_ == thread_balance::measured && k > 1) set_loop_shares(shares_);
+        if (measured) set_loop_shares(shares_);
         else clear_loop_shares();
     }
 
@@ -2699,8 +2700,7 @@ private:
         const std::size_t nt = std::size_t(max_threads());
         while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
         cross_.resize(nt);
-        // each thread's sums nw + 2 apart: a gap of 96 bytes, so no cache line holds two threads'
-        const std::size_t stride = nw + 2;
+        const std::size_t stride = wall_sum_stride();
         wall_sums_.assign(nt * stride, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
         auto* f = store_.template data<field::force>();
         [[maybe_unused]] vec3<real>* tq = nullptr;
@@ -2796,9 +2796,13 @@ private:
         }
     }
 
+    /// The distance between two threads' rows of wall_sums_: a gap of two (96 bytes) after each
+    /// thread's walls, so that no cache line holds two threads' sums.
+    std::size_t wall_sum_stride() const noexcept { return walls_.size() + 2; }
+
     void collect_wall_sums(std::size_t threads) {
         const std::size_t nw = walls_.size();
-        const std::size_t stride = threads > 1 ? nw + 2 : nw;  // as contact_forces laid them out
+        const std::size_t stride = wall_sum_stride();  // one thread: only row 0 is read
         for (std::size_t w = 0; w < nw; ++w) {
             Eigen::Vector3d fs = Eigen::Vector3d::Zero(), ts = Eigen::Vector3d::Zero();
             for (std::size_t t = 0; t < threads; ++t) {
