@@ -1,9 +1,10 @@
 // Micro-benchmarks: one contact-law evaluation (ns per contact) for each law and precision, and
 // one neighbour-list build (ns per listed pair) for each search; and the machine's cost of
 // handing a cache line from one core to the other (what each line that two threads touch in a
-// step costs a threaded pass).
+// step costs a threaded pass) and each core's load latency through 256 KiB to 2 MiB.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <random>
@@ -136,6 +137,55 @@ void cache_line_handoff(benchmark::State& st) {
 #endif
 }
 
+/// Latency of a dependent load chain through st.range(1) KiB (one load per 64-byte line, the
+/// lines in one random cycle), on the st.range(0)-th core the process may use: sec_per_load.
+/// It shows what each core's caches hold for this process. On this project's virtual machine
+/// one core at times holds only about half the second-level cache of the other (768 KiB:
+/// 9.8-12 ns against 5.4 ns; 1 MiB: 14 against 8.5 ns), which is what the pair pass on that
+/// core pays per partner it reads (docs/performance.md §3).
+void pointer_chase(benchmark::State& st) {
+#if defined(__linux__)
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    sched_getaffinity(0, sizeof allowed, &allowed);
+    int cpu = -1;
+    for (int c = 0, found = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &allowed) && found++ == int(st.range(0))) {
+            cpu = c;
+            break;
+        }
+    if (cpu < 0) {
+        st.SkipWithError("no such core");
+        return;
+    }
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+    struct alignas(64) line {
+        std::uint32_t next;
+    };
+    const std::size_t n = std::size_t(st.range(1)) * 1024 / sizeof(line);
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = std::uint32_t(i);
+    std::shuffle(order.begin(), order.end(), std::mt19937(7));
+    std::vector<line> lines(n);
+    for (std::size_t i = 0; i < n; ++i) lines[order[i]].next = order[(i + 1) % n];
+    std::uint32_t at = 0;
+    for (std::size_t i = 0; i < n; ++i) at = lines[at].next;  // warm the caches
+    constexpr std::uint64_t loads = 1 << 16;
+    for (auto _ : st) {
+        for (std::uint64_t k = 0; k < loads; ++k) at = lines[at].next;
+        benchmark::DoNotOptimize(at);
+    }
+    pthread_setaffinity_np(pthread_self(), sizeof allowed, &allowed);
+    st.counters["sec_per_load"] =
+        benchmark::Counter(double(loads), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+#else
+    st.SkipWithError("Linux only (thread affinity)");
+#endif
+}
+
 }  // namespace
 
 // sec_per_contact: time of one evaluation of the law (kernel only, data in cache)
@@ -156,5 +206,8 @@ BENCHMARK(neighbour_build<neighbour::verlet_list<>>)->Name("search/verlet_list_s
 
 // sec_per_handoff: one cache line from one core to the other (half a round trip)
 BENCHMARK(cache_line_handoff)->Name("machine/cache_line_handoff")->UseRealTime();
+// sec_per_load: one load of a dependent chain through the given KiB, on core 0 and core 1 of
+// the process's set (what each core's caches hold)
+BENCHMARK(pointer_chase)->Name("machine/pointer_chase")->ArgNames({"core", "KiB"})->ArgsProduct({{0, 1}, {256, 768, 2048}});
 
 BENCHMARK_MAIN();

@@ -14,6 +14,9 @@
 #   BALANCE  [fixed]   wetdem's split of the contact passes over the threads (fixed|measured)
 #   DRUM_WALLS ["analytic mesh"]  wetdem's drum walls: the analytic cylinder and caps (as LAMMPS),
 #              and the peers' STL drum (as LIGGGHTS: gen_drum_stl.py), reported as drum10k-mesh
+#   CPU      [unset]   run every code (peers and wetdem) under taskset -c CPU: on a virtual machine
+#              whose cores differ in speed (bench/thread_speedup.sh prints each core's load
+#              latency) an unpinned one-thread run lands on either, and the ratios mix the two
 # Needs lmp, liggghts, python3 (apt-get install lammps liggghts) and a Release build.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -27,6 +30,11 @@ BUILD="${BUILD:-$here/build}"
 PRECISION="${PRECISION:-double}"
 BALANCE="${BALANCE:-fixed}"
 DRUM_WALLS="${DRUM_WALLS:-analytic mesh}"
+pin=()
+if [ -n "${CPU:-}" ]; then
+  command -v taskset > /dev/null || { echo "CPU=$CPU needs taskset (util-linux)"; exit 2; }
+  pin=(taskset -c "$CPU")
+fi
 mkdir -p "$WORK"
 WORK="$(cd "$WORK" && pwd)"
 [ -x "$PEERS/run_baselines.sh" ] || { echo "no peer scenes at $PEERS (set PEERS)"; exit 2; }
@@ -45,7 +53,7 @@ for rep in $(seq 1 "$REPEATS"); do
     n="${scene#settle}"; n="${n#drum}"; n="${n/k/000}"
     if [ -n "$CODES" ]; then
       CODES="$CODES" SCENES="$scene" NPS=1 REPEATS=1 FIRST_RUN="$rep" \
-        "$PEERS/run_baselines.sh" "$WORK" > "$WORK/peers_${scene}_run$rep.txt"
+        "${pin[@]}" "$PEERS/run_baselines.sh" "$WORK" > "$WORK/peers_${scene}_run$rep.txt"
     else
       # no peers: make the inputs the way run_baselines.sh does
       case "$scene" in
@@ -58,7 +66,7 @@ for rep in $(seq 1 "$REPEATS"); do
     for v in $variants; do
       name="$scene"
       case "$scene" in
-        settle*) json=$("$BUILD/examples/settle" --data "$WORK/box$n.data" --threads "$THREADS" --precision "$PRECISION" --balance "$BALANCE") ;;
+        settle*) json=$("${pin[@]}" "$BUILD/examples/settle" --data "$WORK/box$n.data" --threads "$THREADS" --precision "$PRECISION" --balance "$BALANCE") ;;
         drum*) rd=$(awk '$1=="rdrum"{print $2}' "$WORK/drum$n.geom")
                ylo=$(awk '$1=="ylo"{print $2}' "$WORK/drum$n.geom")
                yhi=$(awk '$1=="yhi"{print $2}' "$WORK/drum$n.geom")
@@ -67,7 +75,7 @@ for rep in $(seq 1 "$REPEATS"); do
                  [ -s "$WORK/drum$n.stl" ] || python3 "$PEERS/gen_drum_stl.py" "$rd" "$ylo" "$yhi" "$WORK/drum$n.stl" > /dev/null
                  mesh=(--stl "$WORK/drum$n.stl"); name="$scene-mesh"
                fi
-               json=$("$BUILD/examples/drum" --data "$WORK/drum${n}_bed.data" --drum-radius "$rd" --ylo "$ylo" \
+               json=$("${pin[@]}" "$BUILD/examples/drum" --data "$WORK/drum${n}_bed.data" --drum-radius "$rd" --ylo "$ylo" \
                       --yhi "$yhi" --steps 20000 --period 3.0 --threads "$THREADS" --precision "$PRECISION" --balance "$BALANCE" "${mesh[@]}") ;;
       esac
       echo "$json" > "$WORK/wetdem_${name}_run$rep.json"

@@ -1,19 +1,34 @@
 #!/usr/bin/env bash
-# Cost growth 1e3..1e6 particles, one process per size: particle-steps/s and peak memory per
-# particle (Markdown table). Usage: bench/scaling.sh [BUILD] (default build)
+# Cost growth 1e3..1e6 particles, one process per size and repetition: particle-steps/s (the
+# median of the repetitions, and their range) and peak memory per particle (Markdown table).
+# Usage: bench/scaling.sh [BUILD] (default build)
+# Environment: REPEATS [3] processes per size; CPU [unset] runs each under taskset -c CPU (on a
+#   virtual machine whose cores differ, bench/thread_speedup.sh prints each core's state).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 exe="${1:-$here/build}/bench/scaling"
-echo "| particles | precision | threads | particle-steps/s | peak bytes/particle | contacts/particle |"
-echo "|---|---|---|---|---|---|"
+REPEATS="${REPEATS:-3}"
+pin=()
+if [ -n "${CPU:-}" ]; then
+  command -v taskset > /dev/null || { echo "CPU=$CPU needs taskset (util-linux)"; exit 2; }
+  pin=(taskset -c "$CPU")
+fi
+echo "| particles | precision | threads | particle-steps/s (median) | range | peak bytes/particle | contacts/particle |"
+echo "|---|---|---|---|---|---|---|"
 for prec in double float; do
   for n in 1000 8000 64000 512000 1000000; do
     steps=$(( n >= 500000 ? 30 : (n >= 64000 ? 100 : 400) ))
-    python3 - "$("$exe" --particles "$n" --steps "$steps" --precision "$prec")" <<'PY'
-import json, sys
-d = json.loads(sys.argv[1])
-print(f"| {d['particles']} | {d['precision']} | {d['threads']} | {d['particle_steps_per_second']:.3g} | "
-      f"{d['peak_bytes_per_particle']:.0f} | {d['mean_contacts']:.2f} |")
+    runs=()
+    for _ in $(seq 1 "$REPEATS"); do
+      runs+=("$("${pin[@]}" "$exe" --particles "$n" --steps "$steps" --precision "$prec")")
+    done
+    python3 - "${runs[@]}" <<'PY'
+import json, statistics, sys
+d = [json.loads(a) for a in sys.argv[1:]]
+p = [x["particle_steps_per_second"] for x in d]
+x = d[0]
+print(f"| {x['particles']} | {x['precision']} | {x['threads']} | {statistics.median(p):.3g} | "
+      f"{min(p):.3g}-{max(p):.3g} | {max(y['peak_bytes_per_particle'] for y in d):.0f} | {x['mean_contacts']:.2f} |")
 PY
   done
 done
