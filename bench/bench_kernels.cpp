@@ -141,8 +141,8 @@ void cache_line_handoff(benchmark::State& st) {
 /// lines in one random cycle), on the st.range(0)-th core the process may use: sec_per_load.
 /// It shows what each core's caches hold for this process. On this project's virtual machine
 /// one core at times holds only about half the second-level cache of the other (768 KiB:
-/// 9.8-12 ns against 5.4 ns; 1 MiB: 14 against 8.5 ns), which is what the pair pass on that
-/// core pays per partner it reads (docs/performance.md §3).
+/// 9.8-12 ns against 5.4 ns; 1 MiB: 14 against 8.5 ns); a one-thread settle10k or drum10k run
+/// on that core then took a third longer (docs/performance.md §3).
 void pointer_chase(benchmark::State& st) {
 #if defined(__linux__)
     cpu_set_t allowed;
