@@ -79,6 +79,23 @@ void neighbour_build(benchmark::State& st) {
     st.counters["sec_per_pair"] = benchmark::Counter(double(pairs), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+#if defined(__linux__)
+/// The cores this process may run on, in ascending order.
+std::vector<int> allowed_cores(const cpu_set_t& allowed) {
+    std::vector<int> cores;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET(c, &allowed)) cores.push_back(c);
+    return cores;
+}
+/// Binds the calling thread to core c.
+void pin_to(int c) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(c, &one);
+    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+}
+#endif
+
 /// One cache line handed back and forth between a thread on each of two cores (the first two
 /// the process may use): sec_per_handoff is half a round trip. On this project's machine it
 /// has read 70 ns and, after the hypervisor moved the cores, 220 ns (docs/performance.md §3).
@@ -87,26 +104,18 @@ void cache_line_handoff(benchmark::State& st) {
     cpu_set_t allowed;
     CPU_ZERO(&allowed);
     sched_getaffinity(0, sizeof allowed, &allowed);
-    int cpu[2] = {-1, -1};
-    for (int c = 0, found = 0; c < CPU_SETSIZE && found < 2; ++c)
-        if (CPU_ISSET(c, &allowed)) cpu[found++] = c;
-    if (cpu[1] < 0) {
+    const std::vector<int> cpu = allowed_cores(allowed);
+    if (cpu.size() < 2) {
         st.SkipWithError("needs two cores");
         return;
     }
-    auto pin = [](int c) {
-        cpu_set_t one;
-        CPU_ZERO(&one);
-        CPU_SET(c, &one);
-        pthread_setaffinity_np(pthread_self(), sizeof one, &one);
-    };
     struct alignas(64) line {
         std::atomic<std::uint64_t> v{0};
     };
     line flag;
     constexpr std::uint64_t stop = ~std::uint64_t(0);
     std::thread partner([&] {
-        pin(cpu[1]);
+        pin_to(cpu[1]);
         for (std::uint64_t seen = 0;;) {  // answers every odd value with the next even one
             std::uint64_t v;
             while ((v = flag.v.load(std::memory_order_acquire)) == seen) {
@@ -116,7 +125,7 @@ void cache_line_handoff(benchmark::State& st) {
             seen = v + 1;
         }
     });
-    pin(cpu[0]);
+    pin_to(cpu[0]);
     constexpr std::uint64_t trips = 4096;
     std::uint64_t next = 0;
     for (auto _ : st) {
@@ -148,20 +157,12 @@ void pointer_chase(benchmark::State& st) {
     cpu_set_t allowed;
     CPU_ZERO(&allowed);
     sched_getaffinity(0, sizeof allowed, &allowed);
-    int cpu = -1;
-    for (int c = 0, found = 0; c < CPU_SETSIZE; ++c)
-        if (CPU_ISSET(c, &allowed) && found++ == int(st.range(0))) {
-            cpu = c;
-            break;
-        }
-    if (cpu < 0) {
+    const std::vector<int> cores = allowed_cores(allowed);
+    if (std::size_t(st.range(0)) >= cores.size()) {
         st.SkipWithError("no such core");
         return;
     }
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+    pin_to(cores[std::size_t(st.range(0))]);
     struct alignas(64) line {
         std::uint32_t next;
     };
