@@ -30,11 +30,8 @@ BUILD="${BUILD:-$here/build}"
 PRECISION="${PRECISION:-double}"
 BALANCE="${BALANCE:-fixed}"
 DRUM_WALLS="${DRUM_WALLS:-analytic mesh}"
-pin=()
-if [ -n "${CPU:-}" ]; then
-  command -v taskset > /dev/null || { echo "CPU=$CPU needs taskset (util-linux)"; exit 2; }
-  pin=(taskset -c "$CPU")
-fi
+. "$here/bench/common.sh"
+pin_command "${CPU:-}"
 mkdir -p "$WORK"
 WORK="$(cd "$WORK" && pwd)"
 [ -x "$PEERS/run_baselines.sh" ] || { echo "no peer scenes at $PEERS (set PEERS)"; exit 2; }
@@ -67,9 +64,9 @@ for rep in $(seq 1 "$REPEATS"); do
       name="$scene"
       case "$scene" in
         settle*) json=$("${pin[@]}" "$BUILD/examples/settle" --data "$WORK/box$n.data" --threads "$THREADS" --precision "$PRECISION" --balance "$BALANCE") ;;
-        drum*) rd=$(awk '$1=="rdrum"{print $2}' "$WORK/drum$n.geom")
-               ylo=$(awk '$1=="ylo"{print $2}' "$WORK/drum$n.geom")
-               yhi=$(awk '$1=="yhi"{print $2}' "$WORK/drum$n.geom")
+        drum*) rd=$(geom_value "$WORK/drum$n.geom" rdrum)
+               ylo=$(geom_value "$WORK/drum$n.geom" ylo)
+               yhi=$(geom_value "$WORK/drum$n.geom" yhi)
                mesh=()
                if [ "$v" = mesh ]; then
                  [ -s "$WORK/drum$n.stl" ] || python3 "$PEERS/gen_drum_stl.py" "$rd" "$ylo" "$yhi" "$WORK/drum$n.stl" > /dev/null

@@ -8,11 +8,8 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 exe="${1:-$here/build}/bench/scaling"
 REPEATS="${REPEATS:-3}"
-pin=()
-if [ -n "${CPU:-}" ]; then
-  command -v taskset > /dev/null || { echo "CPU=$CPU needs taskset (util-linux)"; exit 2; }
-  pin=(taskset -c "$CPU")
-fi
+. "$here/bench/common.sh"
+pin_command "${CPU:-}"
 echo "| particles | precision | threads | particle-steps/s (median) | range | peak bytes/particle | contacts/particle |"
 echo "|---|---|---|---|---|---|---|"
 for prec in double float; do

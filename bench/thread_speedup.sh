@@ -39,9 +39,9 @@ case "$SCENE" in
     geom="$WORK/drum$N.geom"
     [ -s "$WORK/drum${N}_bed.data" ] && [ -s "$geom" ] || {
       echo "no drum bed in $WORK: run SCENES=drum${N%000}k bench/compare_peers.sh $WORK first"; exit 2; }
-    get() { awk -v k="$1" '$1 == k {print $2}' "$geom"; }
-    run=("$BUILD/examples/drum" --data "$WORK/drum${N}_bed.data" --drum-radius "$(get rdrum)" --ylo "$(get ylo)"
-         --yhi "$(get yhi)" --steps "$STEPS" --period 3.0) ;;
+    . "$here/bench/common.sh"
+    run=("$BUILD/examples/drum" --data "$WORK/drum${N}_bed.data" --drum-radius "$(geom_value "$geom" rdrum)"
+         --ylo "$(geom_value "$geom" ylo)" --yhi "$(geom_value "$geom" yhi)" --steps "$STEPS" --period 3.0) ;;
   *) echo "SCENE must be settle or drum, not '$SCENE'"; exit 2 ;;
 esac
 [ -x "$BUILD/bench/bench_kernels" ] && "$BUILD/bench/bench_kernels" --benchmark_filter=machine 2>/dev/null |
