@@ -2638,6 +2638,13 @@ private:
     static constexpr std::size_t prefetch_min_particles = 32768;
     /// How many active entries ahead pair_rows prefetches the partner's position.
     static constexpr std::size_t prefetch_ahead = 32;
+    /// How many active entries ahead a thread's pair pass asks for the lines of a partner that
+    /// another thread advanced (pair_rows): such a line comes from the other core, 90-240 ns on
+    /// this project's machine, while an entry costs about 3 ns. Asked for one by one as the scan
+    /// nears them, the lines arrive while the scan works; asked for all at once before the pass
+    /// (the previous way), the requests queued behind each other and the pass waited for them
+    /// (settle10k, 2 threads: that thread's rows 96 -> 88 us a pass; performance.md §3).
+    static constexpr std::size_t ghost_prefetch_ahead = 128;
 
     active_entries& active_for(std::size_t slot, std::size_t lo, std::size_t hi) {
         active_entries& a = active_[slot].value;
@@ -2707,13 +2714,11 @@ private:
         if constexpr (rotating) tq = store_.template data<field::torque>();
         std::size_t used = 1;
         if (busy_.size() < nt) busy_.resize(nt);
-        if (outside_.size() < nt) outside_.resize(nt);
         parallel_region([&](std::size_t id, std::size_t k) {
             if (id == 0) used = k;
             const auto start = clock::now();
             const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
             cross_[id].value.clear();
-            prefetch_outside_partners(outside_[id].value, lo, hi);
             rows(lo, hi, hi, *batches_[id], &cross_[id].value);
             // the walls before the barrier: the split (weigh_rows) balances rows and walls
             // together, and only the other threads' shares wait for it
@@ -2741,44 +2746,6 @@ private:
         if constexpr (periodic) collect_virial(false);
         collect_wall_sums(used);
         mesh_pass(t, *batches_[0]);
-    }
-
-    /// The partners of rows [lo, hi) that lie beyond them, each once: particles another thread
-    /// advanced, whose lines this thread's pair pass reads from the other core.
-    struct outside_partners {
-        std::vector<std::uint32_t> j;
-        std::size_t build = ~std::size_t(0), lo = 0, hi = 0, entries = 0, particles = 0;
-    };
-    /// Asks for the position, velocity and angular velocity lines of the rows' outside partners
-    /// at once, before the pass: fetched together, their core-to-core latencies overlap instead
-    /// of stalling the scan one by one (settle10k, 2 threads: the pass's slower thread 227 ->
-    /// 215 us, whole runs 2-4 % faster; performance.md §3). The list is made again after a
-    /// build, or when the range, the list or the particle count changes (a loaded state).
-    void prefetch_outside_partners(outside_partners& o, std::size_t lo, std::size_t hi) {
-        if (o.build != rebuilds_ || o.lo != lo || o.hi != hi || o.entries != pairs_.size() || o.particles != store_.size()) {
-            o.j.clear();
-            const std::uint32_t* row = pairs_.topo.row.data();
-            const std::uint32_t* partner = pairs_.topo.partner.data();
-            for (std::size_t i = lo; i < hi; ++i)
-                for (auto k = row[i]; k < row[i + 1]; ++k)
-                    if (partner[k] >= hi || partner[k] < lo) o.j.push_back(partner[k]);
-            std::sort(o.j.begin(), o.j.end());
-            o.j.erase(std::unique(o.j.begin(), o.j.end()), o.j.end());
-            o.build = rebuilds_;
-            o.lo = lo;
-            o.hi = hi;
-            o.entries = pairs_.size();
-            o.particles = store_.size();
-        }
-        const auto* x = store_.template data<field::position>();
-        const auto* v = store_.template data<field::velocity>();
-        [[maybe_unused]] const vec3<real>* w = nullptr;
-        if constexpr (rotating) w = store_.template data<field::angular_velocity>();
-        for (const auto j : o.j) {
-            WETDEM_PREFETCH(x + j, 0);
-            WETDEM_PREFETCH(v + j, 0);
-            if constexpr (rotating) WETDEM_PREFETCH(w + j, 0);
-        }
     }
 
     /// Every wall's candidates among the particles [lo, hi).
@@ -2883,9 +2850,21 @@ private:
         }
         [[maybe_unused]] const char* state = nullptr;
         if constexpr (has_history) state = reinterpret_cast<const char*>(pairs_.state.data());
+        // partners at or beyond `own` were advanced by another thread: their lines are fetched
+        // ghost_prefetch_ahead entries before they are needed (loop-invariant: the compiler
+        // makes a loop without it for one thread and for the last thread's rows)
+        const bool ghosts = cross != nullptr && own < store_.size();
         for (std::size_t q = 0; q < m; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
+            if (ghosts && q + ghost_prefetch_ahead < m) {
+                const std::uint32_t ja = partner[ak[q + ghost_prefetch_ahead]];
+                if (ja >= own) {
+                    WETDEM_PREFETCH(x + ja, 0);
+                    WETDEM_PREFETCH(v + ja, 0);
+                    if constexpr (rotating) WETDEM_PREFETCH(w + ja, 0);
+                }
+            }
             if constexpr (Prefetch) {
                 // the position of the partner prefetch_ahead entries on, and this entry's history
                 // (both its lines: it is read by complete_lanes and written by flush)
@@ -3180,7 +3159,6 @@ private:
     std::vector<std::uint32_t> fresh_walls_;
     std::vector<thread_slot<build_slot>> build_slots_;  ///< after_build()
     std::vector<float> gap_scratch_;
-    std::vector<thread_slot<outside_partners>> outside_;  ///< prefetch_outside_partners(), per thread
     std::vector<thread_slot<double>> busy_;  ///< each thread's working seconds in the last threaded contact pass
     thread_balance balance_ = thread_balance::fixed;
     std::vector<double> shares_{1.0};   ///< the threads' shares of the rows' work (update_thread_shares)
