@@ -2851,8 +2851,8 @@ private:
         [[maybe_unused]] const char* state = nullptr;
         if constexpr (has_history) state = reinterpret_cast<const char*>(pairs_.state.data());
         // partners at or beyond `own` were advanced by another thread: their lines are fetched
-        // ghost_prefetch_ahead entries before they are needed (loop-invariant: the compiler
-        // makes a loop without it for one thread and for the last thread's rows)
+        // ghost_prefetch_ahead entries before they are needed (a loop-invariant test: false on
+        // one thread and for the last thread's rows, which have no such partners)
         const bool ghosts = cross != nullptr && own < store_.size();
         for (std::size_t q = 0; q < m; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
