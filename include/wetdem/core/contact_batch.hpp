@@ -31,7 +31,7 @@ constexpr int lanes_of() {
 /// holds whole pages, so no other object, another thread's above all, shares a page with it.
 /// The scene makes its threads' batches one after the other on the caller's thread, and thread
 /// 1's used to share a page with the caller's objects. Its rows on drum10k then took 333-344 us
-/// a pass, against 223-225 us for the same rows on one thread; on pages of its own, 243 us
+/// a pass, against 220-225 us for the same rows on one thread; on pages of its own, 243 us
 /// (128-byte alignment alone: 308 us; performance.md §3). Most likely the caller's core, when
 /// it touched its objects, also fetched neighbouring lines of that page, the batch's among
 /// them, and each of thread 1's next writes there had to take its line back.
