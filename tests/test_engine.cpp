@@ -302,7 +302,7 @@ TEST_CASE("threads: the threaded pair loop gives the serial result to round-off"
         threads_scene s;
         fill_threads_scene(s);
         run_on_threads(s, threads, 2000);
-        return std::pair(s.particles().column<field::position>(), s.phase_seconds());
+        return std::pair(in_id_order<field::position>(s), s.phase_seconds());
     };
     const auto [a, one] = final_state(1);
     const auto [b, two] = final_state(2);
@@ -331,7 +331,7 @@ TEST_CASE("threads: a measured balance moves the split, not the result") {
         s.set_thread_balance(b);
         CHECK(s.get_thread_balance() == b);
         run_on_threads(s, threads, 2000);
-        return std::pair(s.particles().column<field::position>(), s.thread_shares());
+        return std::pair(in_id_order<field::position>(s), s.thread_shares());
     };
     const auto [serial, one] = final_state(1, thread_balance::measured);
     CHECK(one == std::vector<double>{1.0});
@@ -358,6 +358,60 @@ bool mentions(const std::string& msg, std::initializer_list<const char*> words) 
     return true;
 }
 }  // namespace
+
+TEST_CASE("spatial sort: a contact whose particles change order keeps its friction and rolling history") {
+    // Sphere B rolls off the top of sphere A, both resting on a floor, a third sphere far off
+    // fixes the sort's grid. A and B share a grid cell until B crosses into the next one in x
+    // while still on A: the sort after that puts B after A, so their contact's entry moves from
+    // B's row to A's. The particles' labels are not physics: the run sorting at every build must
+    // follow the run that never sorts to round-off, with the contact's tangential spring, rolling
+    // moment and dashpot velocity turned to A's side (pair_list::remap, swap_sides).
+    using rolling_scene = scene<contact::hertz_mindlin<contact::rolling::epsd>, neighbour::verlet_list<>>;
+    const double r = 1e-3, skin = 0.05 * r, h = 2 * r + skin;  // the sort's cell: 2 r_max + skin
+    struct track {
+        std::vector<Eigen::Vector3d> b;
+        bool flipped_in_contact = false;
+    };
+    auto run = [&](std::size_t sort_interval) {
+        rolling_scene s;
+        s.neighbour_search().set_skin(skin * u::metres);
+        const auto m = s.add_material(glass);
+        s.set_default_interaction({.restitution = 0.5, .friction = 0.5, .rolling_friction = 0.1});
+        const double xa = 4.9 * h, dx = -0.02 * r;
+        const auto b = s.add_particle({u::xyz(xa + dx, 0, r + std::sqrt(4 * r * r - dx * dx) - 1e-7) * u::metres, r * u::metres, m,
+                                       u::xyz(0.02, 0, 0) * u::metres_per_second});
+        const auto a = s.add_particle({u::xyz(xa, 0, r) * u::metres, r * u::metres, m});
+        s.add_particle({u::xyz(0, 0, r) * u::metres, r * u::metres, m});
+        s.add_wall(geometry::plane{u::xyz(0, 0, 0) * u::metres, u::xyz(0, 0, 1)}, m);
+        s.set_gravity(u::xyz(0, 0, -9.81) * u::metres_per_second_squared);
+        s.set_sort_interval(sort_interval);
+        s.set_time_step(0.2 * s.critical_time_step());
+        track t;
+        bool before = true, touching = true;
+        for (int c = 0; c < 400; ++c) {
+            s.run(100);
+            const auto& x = s.particles().column<field::position>();
+            const std::size_t ia = *s.index_of(a), ib = *s.index_of(b);
+            const bool now = ib < ia, touch = (x[ia] - x[ib]).norm() < 2 * r;
+            if (now != before && touch && touching) t.flipped_in_contact = true;
+            before = now;
+            touching = touch;
+            t.b.push_back(x[ib].template cast<double>().eigen());
+        }
+        return t;
+    };
+    const auto still = run(0), sorted = run(1);
+    CHECK(sorted.flipped_in_contact);
+    CHECK_FALSE(still.flipped_in_contact);
+    double worst = 0, travel = 0;
+    for (std::size_t k = 0; k < still.b.size(); ++k) {
+        worst = std::max(worst, (still.b[k] - sorted.b[k]).norm());
+        travel = std::max(travel, (still.b[k] - still.b.front()).norm());
+    }
+    MESSAGE("B travelled " << travel << " m; largest difference sorted vs unsorted " << worst << " m");
+    CHECK(travel > r);  // B left A
+    CHECK(worst < 1e-9);
+}
 
 TEST_CASE("bad input: each rejected value is named with its accepted range") {
     using S = scene<contact::hertz_mindlin<>>;

@@ -188,9 +188,10 @@ TEST_CASE("lees-edwards: sheared flow conserves the peculiar momentum through re
     rough_box t;
     sheared_gas(t, 3, 50.0);
     run_on_threads(t, 2, 20000);
-    const auto& y = t.particles().column<field::position>();
+    const auto xs = in_id_order<field::position>(s);
+    const auto y = in_id_order<field::position>(t);
     double worst = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) worst = std::max(worst, (x[i] - y[i]).norm());
+    for (std::size_t i = 0; i < s.size(); ++i) worst = std::max(worst, (xs[i] - y[i]).norm());
     MESSAGE("largest position difference 1 vs 2 threads: " << worst << " m");
     CHECK(worst < 1e-9);
 }

@@ -725,8 +725,8 @@ TEST_CASE("threads: the threaded bridge and suspension pass gives the serial res
         run_on_threads(s, threads, 1500);
         outcome o;
         o.floor_force = s.wall_force(floor).si();
-        for (const auto& p : s.particles().column<field::position>()) o.x.push_back(p.template cast<double>());
-        for (const auto& p : s.particles().column<field::velocity>()) o.v.push_back(p.template cast<double>());
+        for (const auto& p : in_id_order<field::position>(s)) o.x.push_back(p.template cast<double>());
+        for (const auto& p : in_id_order<field::velocity>(s)) o.v.push_back(p.template cast<double>());
         o.bridges = s.bridge_count();
         o.suspension_pairs = s.suspension_contact_count();
         return o;

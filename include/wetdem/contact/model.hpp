@@ -37,6 +37,19 @@ namespace detail {
 struct empty {};
 }  // namespace detail
 
+namespace detail {
+/// A slot's history when the pair's sides swap: its swap_sides(); a slot without history has
+/// nothing to change, and a slot with history must say what changes.
+template <class S>
+void swap_sides(S& s) noexcept {
+    if constexpr (requires { s.swap_sides(); }) {
+        s.swap_sides();
+    } else {
+        static_assert(std::is_empty_v<S>, "a slot's state<T> with history needs swap_sides(): how it changes when j owns the pair");
+    }
+}
+}  // namespace detail
+
 template <class Normal, class Tangential = tangential::none, class Rolling = rolling::none,
           class Dashpot = dashpot::extrapolated>
 struct model {
@@ -61,6 +74,13 @@ struct model {
             init_v_prev<T>();
         [[no_unique_address]] typename Tangential::template state<T> t{};
         [[no_unique_address]] typename Rolling::template state<T> r{};
+        /// The entry's sides swap (the particles' order changed: j now owns it): every vector
+        /// of i relative to j becomes j's relative to i (pair_list::remap).
+        void swap_sides() noexcept {
+            if constexpr (Dashpot::extrapolates) v_prev = -v_prev;
+            detail::swap_sides(t);
+            detail::swap_sides(r);
+        }
     };
 
     template <class T>

@@ -1,5 +1,6 @@
 // Rolling-resistance slots. A rolling slot provides active, state<T>, coefficients<T>,
-// compile(...) and torque(normal, w_rel, r_eff, normal_response, c, state, dt) -> torque on i.
+// compile(...) and torque(normal, w_rel, r_eff, normal_response, c, state, dt) -> torque on i;
+// a state<T> with history has swap_sides() (the entry now owned by j, see tangential.hpp).
 #pragma once
 
 #include <cmath>
@@ -29,7 +30,9 @@ struct epsd {
     static constexpr bool active = true;
     template <class T>
     struct state {
-        vec3<T> moment = vec3<T>::Zero();
+        vec3<T> moment = vec3<T>::Zero();  ///< the rolling moment on i
+        /// The pair's sides swap (j now owns the entry): the moment on j is the opposite one.
+        void swap_sides() noexcept { moment = -moment; }
     };
     template <class T>
     struct coefficients {

@@ -1,6 +1,8 @@
 // Tangential contact slots. A tangential slot provides
 //   static constexpr bool active
-//   state<T>            per-contact history (zero-initialised; reset when the contact opens)
+//   state<T>            per-contact history (zero-initialised; reset when the contact opens);
+//                       with history, its swap_sides() turns it to j's side (the particles'
+//                       order changed and j owns the entry now)
 //   coefficients<T>, compile(...)
 //   force(normal, vt, normal_response, c, state, dt) -> tangential force on i
 #pragma once
@@ -37,7 +39,9 @@ struct coulomb_spring {
     static constexpr bool active = true;
     template <class T>
     struct state {
-        vec3<T> spring = vec3<T>::Zero();
+        vec3<T> spring = vec3<T>::Zero();  ///< displacement of i's contact point relative to j's
+        /// The pair's sides swap (j now owns the entry): the spring is j's relative to i.
+        void swap_sides() noexcept { spring = -spring; }
     };
     template <class T>
     struct coefficients {

@@ -168,7 +168,10 @@ public:
                 const auto slot = fill[std::min(a, b)]++;
                 t.partner[slot] = std::max(a, b);
                 if (imaged) t.image[slot] = b < a ? std::uint8_t(26 - topo.image[k]) : topo.image[k];  // seen from the partner
-                if constexpr (Stored) s[slot] = state[k];
+                if constexpr (Stored) {
+                    s[slot] = state[k];
+                    if (b < a) s[slot].swap_sides();  // the partner owns the row now: j's history relative to i
+                }
                 c[slot] = closed[k];
                 if constexpr (Bridged) {
                     br[slot] = bridged[k];

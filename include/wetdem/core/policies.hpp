@@ -51,6 +51,7 @@ concept contact_law = std::same_as<typename L::category, contact_law_tag> && req
               const typename L::template coefficients<double>& c,
               typename L::template state<double>& s) {
     { L::evaluate(k, c, s, 1.0) } -> std::same_as<contact::pair_force<double>>;
+    s.swap_sides();  // the history when the pair's order changes (pair_list::remap)
 };
 
 template <class I>
