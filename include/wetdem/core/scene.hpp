@@ -1320,7 +1320,10 @@ private:
             if (!box_set_) throw state_error("a periodic scene needs its box: call set_lees_edwards() first");
             wrap_into_box();
         }
-        if (sort_interval_ > 0 && rebuilds_ % sort_interval_ == 0) sort_spatially();
+        // (on threads once more at the second build, the first whose old list can place the
+        // particles next to the threads' splits: order_for_threads)
+        if (sort_interval_ > 0 && (rebuilds_ % sort_interval_ == 0 || (rebuilds_ == 1 && use_threads(store_.size()))))
+            sort_spatially();
         list_range_ = interaction_range();
         if constexpr (periodic) {
             periodic_search_.build(store_.template data<field::position>(), store_.template data<field::radius>(),
@@ -1556,10 +1559,88 @@ private:
             order[i] = key[i].second;
             where[key[i].second] = std::uint32_t(i);
         }
+        order_for_threads(order, where);
         store_.gather(order);
         pairs_.remap(where, n);
         for (auto& w : planes_) w.list.remap(where);
         for (auto& w : cylinders_) w.list.remap(where);
+    }
+
+    /// On k > 1 threads, within each thread's expected range of the new order, the particles
+    /// that have a list partner in another range come next to the split (layer by layer, graph
+    /// distance 1 to `thread_layers`), the rest keep the curve's order: the lines the threads
+    /// share are then few and contiguous instead of one line for nearly every such particle.
+    void order_for_threads(std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& where) {
+        const std::size_t n = order.size();
+        const std::size_t k = use_threads(n) ? std::size_t(std::max(1, max_threads())) : 1;
+        if (k < 2 || pairs_.topo.rows() != n || pairs_.gap.size() != pairs_.topo.partner.size()) return;
+        const auto& row = pairs_.topo.row;
+        const auto& partner = pairs_.topo.partner;
+        const auto& gap = pairs_.gap;
+        std::vector<std::uint64_t> cost(n + 1, 0);
+        for (std::size_t i = 0; i < n; ++i)
+            for (auto e = row[i]; e < row[i + 1]; ++e)
+                cost[std::min(where[i], where[partner[e]]) + 1] += gap[e] <= 0 ? 5 : 1;
+        auto candidates = [&](const auto& walls) {
+            for (const auto& w : walls)
+                for (const auto p : w.list.particle) cost[std::size_t(where[p]) + 1] += 5;
+        };
+        candidates(planes_);
+        candidates(cylinders_);
+        for (std::size_t i = 0; i < n; ++i) cost[i + 1] += cost[i];
+        std::vector<std::uint32_t> part(n);
+        {
+            const bool weighted = balance_ == thread_balance::measured && shares_.size() == k;
+            std::size_t lo = 0;
+            double below = 0;
+            for (std::size_t t = 0; t < k; ++t) {
+                below += weighted ? shares_[t] : 1.0 / double(k);
+                std::size_t hi = n;
+                if (t + 1 < k) {
+                    const auto want = std::uint64_t(double(cost[n]) * below);
+                    hi = std::size_t(std::lower_bound(cost.begin(), cost.begin() + std::ptrdiff_t(n), want) - cost.begin());
+                    hi = std::max(hi, lo);
+                }
+                for (std::size_t p = lo; p < hi; ++p) part[p] = std::uint32_t(t);
+                lo = hi;
+            }
+        }
+        constexpr std::uint8_t layers = thread_layers;
+        std::vector<std::uint8_t> d_lo(n, 0), d_hi(n, 0);  // graph distance to a lower / higher range
+        for (std::size_t i = 0; i < n; ++i)
+            for (auto e = row[i]; e < row[i + 1]; ++e) {
+                auto a = where[i], b = where[partner[e]];
+                if (part[a] == part[b]) continue;
+                if (part[a] > part[b]) std::swap(a, b);
+                d_hi[a] = 1;
+                d_lo[b] = 1;
+            }
+        for (std::uint8_t d = 1; d < layers; ++d)
+            for (std::size_t i = 0; i < n; ++i)
+                for (auto e = row[i]; e < row[i + 1]; ++e) {
+                    const auto a = where[i], b = where[partner[e]];
+                    if (part[a] != part[b]) continue;
+                    for (auto* dist : {&d_lo, &d_hi}) {
+                        auto& v = *dist;
+                        if (v[a] == d && v[b] == 0) v[b] = d + 1;
+                        else if (v[b] == d && v[a] == 0) v[a] = d + 1;
+                    }
+                }
+        // buckets per range: layers at the lower split (1 first), the rest, layers at the upper (1 last)
+        const std::size_t per = 2 * std::size_t(layers) + 1;
+        auto bucket = [&](std::size_t p) {
+            const std::size_t base = part[p] * per;
+            if (d_lo[p] && (!d_hi[p] || d_lo[p] <= d_hi[p])) return base + d_lo[p] - 1;
+            if (d_hi[p]) return base + per - d_hi[p];
+            return base + layers;
+        };
+        std::vector<std::uint32_t> start(k * per + 1, 0);
+        for (std::size_t p = 0; p < n; ++p) ++start[bucket(p) + 1];
+        for (std::size_t b = 0; b + 1 < start.size(); ++b) start[b + 1] += start[b];
+        std::vector<std::uint32_t> next(n);
+        for (std::size_t p = 0; p < n; ++p) next[start[bucket(p)]++] = order[p];
+        order.swap(next);
+        for (std::size_t q = 0; q < n; ++q) where[order[q]] = std::uint32_t(q);
     }
 
     /// Capacities, derived moisture columns and the suspension laws (wet scenes).
@@ -3186,6 +3267,7 @@ private:
     std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> wall_sums_;  ///< (force, torque) per thread and wall
     Eigen::Vector3d box_lo_{Eigen::Vector3d::Zero()}, box_hi_{Eigen::Vector3d::Zero()};
     std::size_t sort_interval_ = 10;
+    static constexpr std::uint8_t thread_layers = 3;
     std::vector<std::unique_ptr<batch_type>> batches_;
     std::vector<thread_slot<active_entries>> active_;  ///< per thread (active_for)
     std::vector<thread_slot<std::vector<cross_share>>> cross_;
