@@ -35,9 +35,7 @@ struct extrapolated {
 
 namespace detail {
 struct empty {};
-}  // namespace detail
 
-namespace detail {
 /// A slot's history when the pair's sides swap: its swap_sides(); a slot without history has
 /// nothing to change, and a slot with history must say what changes.
 template <class S>
