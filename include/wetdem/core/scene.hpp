@@ -1372,17 +1372,26 @@ private:
         const float* gap = pairs_.gap.data();
         std::uint64_t* cost = row_cost_.data();
         parallel_for(n, [=](std::size_t i) {  // rows are independent
-            std::uint64_t c = row[i + 1] - row[i];
-            for (auto k = row[i]; k < row[i + 1] && gap[k] <= 0.0f; ++k) c += 4;  // rows are gap-ordered
+            std::uint64_t c = (row[i + 1] - row[i]) * entry_cost;
+            for (auto k = row[i]; k < row[i + 1] && gap[k] <= 0.0f; ++k) c += touching_cost;  // rows are gap-ordered
             cost[i + 1] = c;
         });
-        auto candidates = [&](const auto& walls) {
-            for (const auto& w : walls)
-                for (const auto p : w.list.particle) row_cost_[std::size_t(p) + 1] += 5;
-        };
-        candidates(planes_);
-        candidates(cylinders_);
+        add_candidate_costs(row_cost_, [](std::uint32_t p) { return std::size_t(p); });
         for (std::size_t i = 0; i < n; ++i) row_cost_[i + 1] += row_cost_[i];
+    }
+
+    /// The work estimate of weigh_rows (and order_for_threads): each list entry, each entry
+    /// touching at the build in addition, each plane or cylinder candidate.
+    static constexpr std::uint64_t entry_cost = 1, touching_cost = 4, candidate_cost = 5;
+    /// cost[at(p) + 1] += candidate_cost for every plane and cylinder candidate p.
+    template <class At>
+    void add_candidate_costs(std::vector<std::uint64_t>& cost, At at) const {
+        auto add = [&](const auto& walls) {
+            for (const auto& w : walls)
+                for (const auto p : w.list.particle) cost[at(p) + 1] += candidate_cost;
+        };
+        add(planes_);
+        add(cylinders_);
     }
 
     /// The threads' shares for the lists just built (weigh_rows, before it replaces the
@@ -1577,33 +1586,19 @@ private:
         const auto& row = pairs_.topo.row;
         const auto& partner = pairs_.topo.partner;
         const auto& gap = pairs_.gap;
+        // weigh_rows' estimate in the new order (an entry in the row of its lower index), split
+        // as first_row_of splits it
         std::vector<std::uint64_t> cost(n + 1, 0);
         for (std::size_t i = 0; i < n; ++i)
             for (auto e = row[i]; e < row[i + 1]; ++e)
-                cost[std::min(where[i], where[partner[e]]) + 1] += gap[e] <= 0 ? 5 : 1;
-        auto candidates = [&](const auto& walls) {
-            for (const auto& w : walls)
-                for (const auto p : w.list.particle) cost[std::size_t(where[p]) + 1] += 5;
-        };
-        candidates(planes_);
-        candidates(cylinders_);
+                cost[std::min(where[i], where[partner[e]]) + 1] += entry_cost + (gap[e] <= 0 ? touching_cost : 0);
+        add_candidate_costs(cost, [&](std::uint32_t p) { return std::size_t(where[p]); });
         for (std::size_t i = 0; i < n; ++i) cost[i + 1] += cost[i];
         std::vector<std::uint32_t> part(n);
-        {
-            const bool weighted = balance_ == thread_balance::measured && shares_.size() == k;
-            std::size_t lo = 0;
-            double below = 0;
-            for (std::size_t t = 0; t < k; ++t) {
-                below += weighted ? shares_[t] : 1.0 / double(k);
-                std::size_t hi = n;
-                if (t + 1 < k) {
-                    const auto want = std::uint64_t(double(cost[n]) * below);
-                    hi = std::size_t(std::lower_bound(cost.begin(), cost.begin() + std::ptrdiff_t(n), want) - cost.begin());
-                    hi = std::max(hi, lo);
-                }
-                for (std::size_t p = lo; p < hi; ++p) part[p] = std::uint32_t(t);
-                lo = hi;
-            }
+        for (std::size_t t = 0, lo = 0; t < k; ++t) {
+            const std::size_t hi = std::max(lo, share_bound(cost, t + 1, k, n));
+            for (std::size_t p = lo; p < hi; ++p) part[p] = std::uint32_t(t);
+            lo = hi;
         }
         constexpr std::uint8_t layers = thread_layers;
         std::vector<std::uint8_t> d_lo(n, 0), d_hi(n, 0);  // graph distance to a lower / higher range
@@ -2667,19 +2662,21 @@ private:
     /// under thread_balance::measured the threads' shares_: the ranges the threaded pair and
     /// bridge passes own.
     std::size_t first_row_of(std::size_t part, std::size_t parts, std::size_t n) const noexcept {
+        return row_cost_.size() == n + 1 ? share_bound(row_cost_, part, parts, n) : share_bound(pairs_.topo.row, part, parts, n);
+    }
+    /// The first of rows [0, n) of part `part` of `parts`, where prefix[i] is the work of rows
+    /// [0, i): equal shares, or the threads' shares_ under thread_balance::measured.
+    template <class Prefix>
+    std::size_t share_bound(const Prefix& prefix, std::size_t part, std::size_t parts, std::size_t n) const noexcept {
         if (part == 0) return 0;
         if (part == parts) return n;
-        const bool weighted = balance_ == thread_balance::measured && shares_.size() == parts;
-        auto split = [&](const auto& prefix) {  // prefix[i]: the work of rows [0, i)
-            auto want = std::uint64_t(prefix[n]) * part / parts;
-            if (weighted) {
-                double below = 0;
-                for (std::size_t u = 0; u < part; ++u) below += shares_[u];
-                want = std::uint64_t(double(prefix[n]) * below);
-            }
-            return std::size_t(std::lower_bound(prefix.begin(), prefix.begin() + std::ptrdiff_t(n), want) - prefix.begin());
-        };
-        return row_cost_.size() == n + 1 ? split(row_cost_) : split(pairs_.topo.row);
+        auto want = std::uint64_t(prefix[n]) * part / parts;
+        if (balance_ == thread_balance::measured && shares_.size() == parts) {
+            double below = 0;
+            for (std::size_t u = 0; u < part; ++u) below += shares_[u];
+            want = std::uint64_t(double(prefix[n]) * below);
+        }
+        return std::size_t(std::lower_bound(prefix.begin(), prefix.begin() + std::ptrdiff_t(n), want) - prefix.begin());
     }
 
     /// d (x) f into the virial sum: d = x_i - x_j, f the force on i.
