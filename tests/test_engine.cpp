@@ -351,6 +351,48 @@ TEST_CASE("threads: a measured balance moves the split, not the result") {
     CHECK(worst < 1e-9);
 }
 
+TEST_CASE("threads: run() in fused passes follows step() by step to round-off, on 2 and 3 threads") {
+    // run() on threads computes the contacts and the next step's advance in one region per
+    // step (scene::fused_pass: the surface rows first, flags instead of a barrier); step()
+    // makes the advance, the list check and the contact pass one after the other (the
+    // unfused path, its own implementation). The same physics: the same positions to
+    // round-off, the same list builds. Three threads make a range that waits on two others.
+    for (int threads : {2, 3}) {
+        CAPTURE(threads);
+        const std::size_t steps = threads == 2 ? 2000 : 400;
+        threads_scene a, b;
+        fill_threads_scene(a);
+        fill_threads_scene(b);
+        run_on_threads(a, threads, steps);
+        {
+            struct restore {
+                std::size_t keep = parallel_min_particles;
+                ~restore() {
+                    parallel_min_particles = keep;
+                    set_threads(1);
+                }
+            } r;
+            set_threads(threads);
+            parallel_min_particles = 0;
+            for (std::size_t k = 0; k < steps; ++k) b.step();
+        }
+        const auto xa = in_id_order<field::position>(a), xb = in_id_order<field::position>(b);
+        const auto va = in_id_order<field::velocity>(a), vb = in_id_order<field::velocity>(b);
+        double dx = 0, dv = 0, vmax = 0;
+        for (std::size_t i = 0; i < xa.size(); ++i) {
+            dx = std::max(dx, (xa[i] - xb[i]).norm());
+            dv = std::max(dv, (va[i] - vb[i]).norm());
+            vmax = std::max(vmax, vb[i].norm());
+        }
+        MESSAGE(threads << " threads, run() against step(): largest position difference " << dx << " m, velocity " << dv
+                        << " m/s (largest speed " << vmax << " m/s)");
+        CHECK(dx < 1e-9);
+        CHECK(dv < 1e-6 * std::max(vmax, 1e-3));
+        CHECK(a.rebuilds() == b.rebuilds());
+        CHECK(a.time() == doctest::Approx(b.time()).epsilon(1e-12));
+    }
+}
+
 namespace {
 bool mentions(const std::string& msg, std::initializer_list<const char*> words) {
     for (const char* w : words)

@@ -63,8 +63,11 @@ public:
     /// Rows may be in any order (the scene orders them by gap): partners are matched by a
     /// linear scan of a row (rows are short). Without bridges only closed entries carry
     /// anything, so each is looked up in the new row; with bridges every new entry is looked up
-    /// in the old row (a bridge outlives its contact).
-    void adopt(pair_topology& fresh) {
+    /// in the old row (a bridge outlives its contact). An entry stays closed only where
+    /// still_closed(b) holds for its new index b (the scene: its gap at the build is within the
+    /// law's range; a contact that opened in this very step is open).
+    template <class StillClosed = bool (*)(std::uint32_t)>
+    void adopt(pair_topology& fresh, StillClosed still_closed = [](std::uint32_t) { return true; }) {
         // the next arrays' old contents are dead: a buffer too small is replaced, not grown (no
         // copy), with room for the list to grow a quarter (otherwise each build after a
         // spatial sort, whose remap leaves exact-size buffers, reallocated and faulted in the
@@ -78,7 +81,7 @@ public:
             }
         };
         fit(next_closed_);
-        next_closed_.assign(m, 0);
+        next_closed_.resize(m);  // zeroed row by row below, by the rows' threads
         if constexpr (Stored) {
             fit(next_state_);
             next_state_.resize(m);
@@ -90,8 +93,11 @@ public:
             next_volume_.assign(m, bridge_liquid{});
         }
         const std::size_t n = std::min(fresh.rows(), topo.rows());
+        // entries of rows without an old row (particles added since the last build)
+        std::fill(next_closed_.begin() + std::ptrdiff_t(n < fresh.rows() ? fresh.row[n] : m), next_closed_.end(), 0);
         // rows are independent: on the threads for large lists
         parallel_for(n, [&](std::size_t i) {
+            std::fill(next_closed_.begin() + fresh.row[i], next_closed_.begin() + fresh.row[i + 1], 0);
             if constexpr (!Bridged) {
                 const std::uint32_t b0 = fresh.row[i], be = fresh.row[i + 1];
                 for (std::uint32_t a = topo.row[i]; a < topo.row[i + 1]; ++a) {
@@ -99,7 +105,7 @@ public:
                     const auto pa = topo.partner[a];
                     for (std::uint32_t b = b0; b < be; ++b)
                         if (fresh.partner[b] == pa) {
-                            next_closed_[b] = 1;
+                            next_closed_[b] = std::uint8_t(still_closed(b));
                             if constexpr (Stored) next_state_[b] = state[a];
                             break;
                         }
@@ -111,7 +117,7 @@ public:
                     for (std::uint32_t a = a0; a < ae; ++a)
                         if (topo.partner[a] == pb) {
                             if (closed[a]) {
-                                next_closed_[b] = 1;
+                                next_closed_[b] = std::uint8_t(still_closed(b));
                                 if constexpr (Stored) next_state_[b] = state[a];
                             }
                             next_bridged_[b] = bridged[a];

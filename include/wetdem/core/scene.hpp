@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../config.hpp"
@@ -510,125 +512,25 @@ public:
     /// n time steps (the integrator's closing half kick is merged into the next step's opening
     /// one where it can be: the same trajectory, one pass over the particles less per step).
     void run(std::size_t steps) {
-        for (std::size_t s = 0; s < steps; ++s) step_impl(s + 1 == steps || !integrator::deferrable_finish);
+        if (steps > 0 && fusable()) run_fused(steps);
+        else
+            for (std::size_t s = 0; s < steps; ++s) step_impl(s + 1 == steps || !integrator::deferrable_finish);
         check_finite_state();
-    }
-
-    void step_impl(bool finish) {
-        if (!prepared_) prepare();
-        auto tick = clock::now();
-        const real dt = real(*dt_);
-        // advance, reset the force to gravity and measure the displacement since the last build
-        // in one pass over the particles
-        auto* f = store_.template data<field::force>();
-        [[maybe_unused]] vec3<real>* tq = nullptr;
-        if constexpr (rotating) tq = store_.template data<field::torque>();
-        const auto* m = store_.template data<field::mass>();
-        const vec3<real> g = gravity_.cast<real>();
-        real moved2 = 0;
-        const bool deferred = finish_deferred_;
-        // in a periodic box the displacement less the streaming one since the build,
-        // gammadot (y0 - y_c) tau e_x: the bound on a gap's closing adds gammadot D tau (below)
-        [[maybe_unused]] real stream = 0, yc = 0;
-        if constexpr (periodic) {
-            stream = real(box_.shear_rate * (time_ + *dt_ - build_time_));
-            yc = real(box_.lo[1] + 0.5 * box_.size[1]);
-        }
-        [[maybe_unused]] auto peculiar = [=](const vec3<real>& xi, const vec3<real>& x0i) {
-            vec3<real> d = xi - x0i;
-            if constexpr (periodic) d[0] -= stream * (x0i[1] - yc);
-            return d;
-        };
-        if constexpr (tracks_growth) {
-            // displacement plus radius growth since the last build, the bound of a gap's closing
-            const auto* x = store_.template data<field::position>();
-            const auto* x0 = store_.template data<field::reference_position>();
-            const auto* r = store_.template data<field::radius>();
-            const auto* r0 = store_.template data<field::reference_radius>();
-            moved2 = integrator::advance(store_, dt, [=](std::size_t i) {
-                f[i] = m[i] * g;
-                if constexpr (rotating) tq[i].setZero();
-                const real d = peculiar(x[i], x0[i]).norm() + std::max(real(0), r[i] - r0[i]);
-                return d * d;
-            }, deferred);
-        } else if constexpr (store_type::template has<field::reference_position>) {
-            const auto* x = store_.template data<field::position>();
-            const auto* x0 = store_.template data<field::reference_position>();
-            moved2 = integrator::advance(store_, dt, [=](std::size_t i) {
-                f[i] = m[i] * g;
-                if constexpr (rotating) tq[i].setZero();
-                return peculiar(x[i], x0[i]).squaredNorm();
-            }, deferred);
-        } else {
-            integrator::advance(store_, dt, [=](std::size_t i) {
-                f[i] = m[i] * g;
-                if constexpr (rotating) tq[i].setZero();
-                return real(0);
-            }, deferred);
-        }
-        time_ += *dt_;
-        ++steps_;
-        if constexpr (periodic) {
-            box_.offset += box_.sliding_speed() * *dt_;
-            // two particles' streaming displacements since the build differ by gammadot dy tau,
-            // |dy| < D for every pair that can meet (a pair further apart in y stays apart)
-            stream_closing_ = std::abs(box_.shear_rate) * stream_reach_ * (time_ - build_time_);
-            update_images();
-        }
-        auto lap = [&](double& phase) {
-            const auto now = clock::now();
-            phase += std::chrono::duration<double>(now - tick).count();
-            tick = now;
-        };
-        lap(phase_.integrate);
-        move_walls(time_);
-        // a pair can have closed since the last build only if its gap then was below twice the
-        // largest displacement since (float rounding of the gaps covered by the margin)
-        // (in a periodic box plus the streaming motion's relative displacement)
-        double streaming = 0;
-        if constexpr (periodic) streaming = stream_closing_;
-        reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + streaming + 1e-4 * search_.skin());
-        if (needs_rebuild(moved2)) {
-            check_finite_state();
-            rebuild_neighbours();
-        } else if (!meshes_.empty()) {
-            refresh_mesh_lists();
-        }
-        lap(phase_.neighbours);
-        contact_forces(time_);
-        lap(phase_.contacts);
-        phase_.contacts -= mesh_seconds_;  // the mesh pass ran inside, timed on its own
-        phase_.meshes += mesh_seconds_;
-        if constexpr (bridges) {
-            bridge_forces();
-            lap(phase_.bridges);
-        }
-        if constexpr (wet) {
-            if (wet_.growing()) {
-                // receivers' spheres follow their thickening films (transfer::parameters::film_growth_speed)
-                const double g = wet_.grow_films(store_, double(dt));
-                if constexpr (!tracks_growth) growth_ += g;
-            }
-            if (wet_.wants_pass(steps_)) {
-                transfer_pass();
-            }
-            lap(phase_.transfer);
-        }
-        finish_deferred_ = !finish;
-        if (finish) integrator::finish(store_, dt);
-        lap(phase_.integrate);
     }
 
     /// Wall-clock seconds spent in each part of the steps since the scene was made (or since
     /// reset_phase_seconds()): integration, neighbour search (list builds and mesh candidate
     /// refreshes, including the removal and insertion rebuilds of the transfer pass: those are
     /// counted in transfer), pair and analytic-wall contacts, mesh-wall contacts, liquid bridges
-    /// and suspension contacts, liquid transfer.
+    /// and suspension contacts, liquid transfer. Where run() goes on threads in fused passes
+    /// (a dry scene without meshes: fused_pass), each step's advance runs inside the contact
+    /// pass and counts as contacts; integrate then holds the first advance and the last half kick.
     struct phase_times {
         double integrate = 0, neighbours = 0, contacts = 0, meshes = 0, bridges = 0, transfer = 0;
         /// The threaded pair and wall passes: each pass adds its slowest thread's working time
-        /// (rows, shares and walls; not the waits) to contact_busy_max and the threads' mean to
-        /// contact_busy_mean. Their ratio is the passes' balance (1: no thread waited).
+        /// (rows, shares and walls, a fused pass's advance; not the waits) to contact_busy_max
+        /// and the threads' mean to contact_busy_mean. Their ratio is the passes' balance (1: no
+        /// thread waited).
         double contact_busy_max = 0, contact_busy_mean = 0;
         double total() const { return integrate + neighbours + contacts + meshes + bridges + transfer; }
         /// contact_busy_mean / contact_busy_max, 1 where no pass ran on threads.
@@ -790,6 +692,165 @@ public:
     }
 
 private:
+    using clock = std::chrono::steady_clock;
+
+    void step_impl(bool finish) {
+        if (!prepared_) prepare();
+        auto tick = clock::now();
+        const real dt = real(*dt_);
+        const bool deferred = finish_deferred_;
+        const real moved2 = with_advance_hook([&](const auto& hook) { return integrator::advance(store_, dt, hook, deferred); });
+        after_advance(moved2, tick);
+        contact_forces(time_);
+        lap(tick, phase_.contacts);
+        phase_.contacts -= mesh_seconds_;  // the mesh pass ran inside, timed on its own
+        phase_.meshes += mesh_seconds_;
+        if constexpr (bridges) {
+            bridge_forces();
+            lap(tick, phase_.bridges);
+        }
+        if constexpr (wet) {
+            if (wet_.growing()) {
+                // receivers' spheres follow their thickening films (transfer::parameters::film_growth_speed)
+                const double g = wet_.grow_films(store_, double(dt));
+                if constexpr (!tracks_growth) growth_ += g;
+            }
+            if (wet_.wants_pass(steps_)) {
+                transfer_pass();
+            }
+            lap(tick, phase_.transfer);
+        }
+        finish_deferred_ = !finish;
+        if (finish) integrator::finish(store_, dt);
+        lap(tick, phase_.integrate);
+    }
+
+    /// Adds the time since `tick` to `phase` and moves `tick` to now.
+    static void lap(clock::time_point& tick, double& phase) {
+        const auto now = clock::now();
+        phase += std::chrono::duration<double>(now - tick).count();
+        tick = now;
+    }
+
+    /// go(hook) with the hook the advance runs on each particle right after it moved: its force
+    /// reset to gravity (and its torque to zero), and the bound of its gaps' closing since the
+    /// last build, squared (its displacement, plus its radius growth where radii grow; in a
+    /// periodic box less the streaming displacement). Returns what go returns.
+    template <class Go>
+    real with_advance_hook(Go&& go) {
+        auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;
+        if constexpr (rotating) tq = store_.template data<field::torque>();
+        const auto* m = store_.template data<field::mass>();
+        const vec3<real> g = gravity_.cast<real>();
+        // in a periodic box the displacement less the streaming one since the build,
+        // gammadot (y0 - y_c) tau e_x: the bound on a gap's closing adds gammadot D tau (after_advance)
+        [[maybe_unused]] real stream = 0, yc = 0;
+        if constexpr (periodic) {
+            stream = real(box_.shear_rate * (time_ + *dt_ - build_time_));
+            yc = real(box_.lo[1] + 0.5 * box_.size[1]);
+        }
+        [[maybe_unused]] auto peculiar = [=](const vec3<real>& xi, const vec3<real>& x0i) {
+            vec3<real> d = xi - x0i;
+            if constexpr (periodic) d[0] -= stream * (x0i[1] - yc);
+            return d;
+        };
+        if constexpr (tracks_growth) {
+            // displacement plus radius growth since the last build, the bound of a gap's closing
+            const auto* x = store_.template data<field::position>();
+            const auto* x0 = store_.template data<field::reference_position>();
+            const auto* r = store_.template data<field::radius>();
+            const auto* r0 = store_.template data<field::reference_radius>();
+            return go([=](std::size_t i) {
+                f[i] = m[i] * g;
+                if constexpr (rotating) tq[i].setZero();
+                const real d = peculiar(x[i], x0[i]).norm() + std::max(real(0), r[i] - r0[i]);
+                return d * d;
+            });
+        } else if constexpr (store_type::template has<field::reference_position>) {
+            const auto* x = store_.template data<field::position>();
+            const auto* x0 = store_.template data<field::reference_position>();
+            return go([=](std::size_t i) {
+                f[i] = m[i] * g;
+                if constexpr (rotating) tq[i].setZero();
+                return peculiar(x[i], x0[i]).squaredNorm();
+            });
+        } else {
+            go([=](std::size_t i) {
+                f[i] = m[i] * g;
+                if constexpr (rotating) tq[i].setZero();
+                return real(0);
+            });
+            return real(0);
+        }
+    }
+
+    /// What follows the advance of a step: the clock, the box's slide, the walls' motion, the
+    /// bound of the gaps' closing and, where it needs one, a rebuild of the lists (moved2: the
+    /// advance's largest value of its hook, with_advance_hook).
+    void after_advance(real moved2, clock::time_point& tick) {
+        time_ += *dt_;
+        ++steps_;
+        if constexpr (periodic) {
+            box_.offset += box_.sliding_speed() * *dt_;
+            // two particles' streaming displacements since the build differ by gammadot dy tau,
+            // |dy| < D for every pair that can meet (a pair further apart in y stays apart)
+            stream_closing_ = std::abs(box_.shear_rate) * stream_reach_ * (time_ - build_time_);
+            update_images();
+        }
+        lap(tick, phase_.integrate);
+        move_walls(time_);
+        // a pair can have closed since the last build only if its gap then was below twice the
+        // largest displacement since (float rounding of the gaps covered by the margin)
+        // (in a periodic box plus the streaming motion's relative displacement)
+        double streaming = 0;
+        if constexpr (periodic) streaming = stream_closing_;
+        reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + streaming + 1e-4 * search_.skin());
+        if (needs_rebuild(moved2)) {
+            check_finite_state();
+            rebuild_neighbours();
+        } else if (!meshes_.empty()) {
+            refresh_mesh_lists();
+        }
+        lap(tick, phase_.neighbours);
+    }
+
+    /// Whether run() can use fused_pass: a dry scene of planes and cylinders only (nothing else
+    /// adds forces after the contact pass), on threads, with an integrator whose closing half
+    /// kick the next advance absorbs and that advances a part of the particles (advance_part).
+    bool fusable() const {
+        if constexpr (bridges || wet || periodic || search_type::every_step || !integrator::deferrable_finish) {
+            return false;
+        } else if constexpr (!requires(store_type& s, real (*h)(std::size_t)) {
+                                 integrator::advance_part(s, real(0), h, true, std::size_t(0), std::size_t(0));
+                             }) {
+            return false;
+        } else {
+            return meshes_.empty() && use_threads(store_.size()) && max_threads() > 1;
+        }
+    }
+
+    /// run() on threads (fusable()): the first advance as step() makes it, then per step one
+    /// parallel region that computes the contact forces and, but in the last step, advances
+    /// each thread's own particles at once (fused_pass). The same arithmetic as step() by step.
+    void run_fused(std::size_t steps) {
+        if (!prepared_) prepare();
+        auto tick = clock::now();
+        const real dt = real(*dt_);
+        const bool deferred = finish_deferred_;
+        real moved2 = with_advance_hook([&](const auto& hook) { return integrator::advance(store_, dt, hook, deferred); });
+        after_advance(moved2, tick);
+        for (std::size_t s = 0; s < steps; ++s) {
+            const bool last = s + 1 == steps;
+            moved2 = fused_pass(time_, !last);
+            lap(tick, phase_.contacts);  // the advance inside is counted here (phase_times)
+            if (!last) after_advance(moved2, tick);
+        }
+        finish_deferred_ = false;
+        integrator::finish(store_, dt);
+        lap(tick, phase_.integrate);
+    }
+
     /// The state one step hands to the next, in a fixed order; Self is const when writing.
     /// Set-up (materials, interactions, wall shapes, meshes, liquids, parameters, time step) is
     /// not here: the loading scene is built with it. The history slot of an open list entry is
@@ -1336,17 +1397,11 @@ private:
             search_.build(store_, list_range_, fresh_);
         }
         order_rows_by_gap(fresh_);
-        pairs_.adopt(fresh_);
         // a contact that opened in this very step is open now: the pair pass need not visit it
-        // (its gap may exceed the active entries' bound), so clear its flag here lest it resume
+        // (its gap may exceed the active entries' bound), so its flag is cleared lest it resume
         // an old history
-        {
-            const float* gap = pairs_.gap.data();
-            std::uint8_t* closed = pairs_.closed.data();
-            parallel_for(pairs_.gap.size(), [=](std::size_t k) {
-                if (gap[k] > float(law::interaction_range)) closed[k] = 0;
-            });
-        }
+        const float* gap = pairs_.gap.data();
+        pairs_.adopt(fresh_, [gap](std::uint32_t b) { return !(gap[b] > float(law::interaction_range)); });
         reach_ = 0;
         growth_ = 0;
         forget_active_entries();
@@ -1371,24 +1426,53 @@ private:
         const std::uint32_t* row = pairs_.topo.row.data();
         const float* gap = pairs_.gap.data();
         std::uint64_t* cost = row_cost_.data();
-        parallel_for(n, [=](std::size_t i) {  // rows are independent
-            std::uint64_t c = (row[i + 1] - row[i]) * entry_cost;
-            for (auto k = row[i]; k < row[i + 1] && gap[k] <= 0.0f; ++k) c += touching_cost;  // rows are gap-ordered
-            cost[i + 1] = c;
+        const std::uint64_t own = particle_cost();
+        const std::size_t nt = std::size_t(max_threads());
+        if (range_costs_.size() < nt) range_costs_.resize(nt);
+        // each thread its part's rows and wall candidates and their running sum, then (after a
+        // barrier) the sums of the parts below: no thread reads the lines another wrote but
+        // the parts' sums (a serial sum read all of them: 54 us of a settle10k build)
+        parallel_region([&](std::size_t t, std::size_t k) {
+            const std::size_t lo = part_begin(n, t, k), hi = part_begin(n, t + 1, k);
+            for (std::size_t i = lo; i < hi; ++i) {
+                std::uint64_t c = own + (row[i + 1] - row[i]) * entry_cost;
+                for (auto e = row[i]; e < row[i + 1] && gap[e] <= 0.0f; ++e) c += touching_cost;  // rows are gap-ordered
+                cost[i + 1] = c;
+            }
+            add_candidate_costs(row_cost_, lo, hi);
+            for (std::size_t i = lo + 1; i < hi; ++i) cost[i + 1] += cost[i];
+            range_costs_[t].value = hi > lo ? cost[hi] : 0;
+            team_barrier();
+            std::uint64_t below = 0;
+            for (std::size_t u = 0; u < t; ++u) below += range_costs_[u].value;
+            for (std::size_t i = lo + 1; i <= hi; ++i) cost[i] += below;
         });
-        add_candidate_costs(row_cost_, [](std::uint32_t p) { return std::size_t(p); });
-        for (std::size_t i = 0; i < n; ++i) row_cost_[i + 1] += row_cost_[i];
     }
 
     /// The work estimate of weigh_rows (and order_for_threads): each list entry, each entry
     /// touching at the build in addition, each plane or cylinder candidate.
     static constexpr std::uint64_t entry_cost = 1, touching_cost = 4, candidate_cost = 5;
+    /// Each particle, where the pass also advances it (fused_pass: about 3 ns a particle against
+    /// 1.6 ns a unit of the rows on settle10k).
+    std::uint64_t particle_cost() const { return fusable() ? 2 : 0; }
     /// cost[at(p) + 1] += candidate_cost for every plane and cylinder candidate p.
     template <class At>
     void add_candidate_costs(std::vector<std::uint64_t>& cost, At at) const {
         auto add = [&](const auto& walls) {
             for (const auto& w : walls)
                 for (const auto p : w.list.particle) cost[at(p) + 1] += candidate_cost;
+        };
+        add(planes_);
+        add(cylinders_);
+    }
+    /// The same for the candidates p in [lo, hi) only (the lists are in index order).
+    void add_candidate_costs(std::vector<std::uint64_t>& cost, std::size_t lo, std::size_t hi) const {
+        auto add = [&](const auto& walls) {
+            for (const auto& w : walls) {
+                const auto& p = w.list.particle;
+                for (auto q = std::lower_bound(p.begin(), p.end(), std::uint32_t(lo)); q != p.end() && *q < hi; ++q)
+                    cost[*q + 1] += candidate_cost;
+            }
         };
         add(planes_);
         add(cylinders_);
@@ -1588,7 +1672,8 @@ private:
         const auto& gap = pairs_.gap;
         // weigh_rows' estimate in the new order (an entry in the row of its lower index), split
         // as first_row_of splits it
-        std::vector<std::uint64_t> cost(n + 1, 0);
+        std::vector<std::uint64_t> cost(n + 1, particle_cost());
+        cost[0] = 0;
         for (std::size_t i = 0; i < n; ++i)
             for (auto e = row[i]; e < row[i + 1]; ++e)
                 cost[std::min(where[i], where[partner[e]]) + 1] += entry_cost + (gap[e] <= 0 ? touching_cost : 0);
@@ -2676,8 +2761,14 @@ private:
             for (std::size_t u = 0; u < part; ++u) below += shares_[u];
             want = std::uint64_t(double(prefix[n]) * below);
         }
-        return std::size_t(std::lower_bound(prefix.begin(), prefix.begin() + std::ptrdiff_t(n), want) - prefix.begin());
+        const auto b = std::size_t(std::lower_bound(prefix.begin(), prefix.begin() + std::ptrdiff_t(n), want) - prefix.begin());
+        // at a multiple of split_align: a range then starts on a cache line of every column
+        return std::min(n, (b + split_align / 2) / split_align * split_align);
     }
+    /// Particles per step of the threads' splits: 8 vec3 of doubles fill 3 cache lines. A range
+    /// from elsewhere made the advance's vector loads straddle lines: 4.7 against 2.7 ns a
+    /// particle on settle10k (fused_pass).
+    static constexpr std::size_t split_align = 8;
 
     /// d (x) f into the virial sum: d = x_i - x_j, f the force on i.
     static void add_virial(Eigen::Matrix3d& w, const vec3<double>& d, const vec3<double>& f) noexcept {
@@ -2709,6 +2800,9 @@ private:
         std::vector<std::uint32_t> i, k;  ///< row and entry index, ascending in both
         double bound = -1;
         std::size_t lo = 0, hi = 0;
+        /// The first entry of the first row with an entry whose partner lies at or beyond hi
+        /// (another thread's): the rows from there on are the range's surface (fused_pass).
+        std::size_t surface = 0;
     };
     static constexpr double active_margin = 0.25;
     /// Scenes of at least this many particles prefetch the partners' lines in the pair pass
@@ -2732,13 +2826,19 @@ private:
         const double bound = search_type::every_step ? std::numeric_limits<double>::infinity()
                                                      : reach_ + active_margin * search_.skin();
         const float fb = float(bound);
+        const std::uint32_t* partner = pairs_.topo.partner.data();
         a.i.clear();
         a.k.clear();
-        for (std::size_t i = lo; i < hi; ++i)
+        a.surface = std::numeric_limits<std::size_t>::max();
+        for (std::size_t i = lo; i < hi; ++i) {
+            const std::size_t first = a.i.size();
             for (auto k = row[i]; k < row[i + 1] && gap[k] <= fb; ++k) {
                 a.i.push_back(std::uint32_t(i));
                 a.k.push_back(k);
+                if (partner[k] >= hi && a.surface > first) a.surface = first;
             }
+        }
+        a.surface = std::min(a.surface, a.i.size());
         a.bound = bound;
         a.lo = lo;
         a.hi = hi;
@@ -2826,6 +2926,80 @@ private:
         mesh_pass(t, *batches_[0]);
     }
 
+    /// contact_forces on threads followed, with `advance`, by the next step's advance, in one
+    /// parallel region with no barrier (run_fused). Thread t treats first the rows of its
+    /// range's surface (those with partners in higher ranges, next to its upper split after a
+    /// sort: order_for_threads), sets its flag, then its other rows and its walls; it waits for
+    /// the flags of the threads below it (their shares for its particles are complete, and they
+    /// have read its particles), applies those shares and advances its own particles. So no
+    /// thread waits for a slower one's whole pass, and the split balances the sum of contacts
+    /// and advance. The same arithmetic per particle as contact_forces then the advance; the
+    /// sums over a particle's pairs come in another order. Returns the advance's largest value
+    /// of its hook (0 without `advance`).
+    real fused_pass(double t, bool advance) {
+        const std::size_t n = store_.size();
+        const std::size_t nt = std::size_t(max_threads());
+        if (active_.size() < nt) active_.resize(nt);
+        while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
+        cross_.resize(nt);
+        if (busy_.size() < nt) busy_.resize(nt);
+        if (moved_.size() < nt) moved_.resize(nt);
+        if (surface_ready_count_ < nt) {
+            surface_ready_ = std::make_unique<thread_slot<std::atomic<std::uint64_t>>[]>(nt);
+            surface_ready_count_ = nt;
+        }
+        const std::size_t stride = wall_sum_stride();
+        wall_sums_.assign(nt * stride, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+        auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;
+        if constexpr (rotating) tq = store_.template data<field::torque>();
+        const real dt = real(*dt_);
+        const std::uint64_t pass = ++fused_passes_;
+        auto* ready = surface_ready_.get();
+        std::size_t used = 1;
+        with_advance_hook([&](const auto& hook) {
+            parallel_region([&](std::size_t id, std::size_t k) {
+                if (id == 0) used = k;
+                const auto start = clock::now();
+                const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
+                cross_[id].value.clear();
+                rows(lo, hi, hi, *batches_[id], &cross_[id].value, true,
+                     [&] { ready[id].value.store(pass, std::memory_order_release); });
+                wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * stride);
+                const auto arrived = clock::now();
+                for (std::size_t u = 0; u < id; ++u)
+                    for (std::uint32_t spins = 0; ready[u].value.load(std::memory_order_acquire) < pass;) {
+                        WETDEM_SPIN_PAUSE();
+                        if ((++spins & 0xffffu) == 0) std::this_thread::yield();  // more threads than cores
+                    }
+                const auto resumed = clock::now();
+                for (std::size_t u = 0; u < id; ++u)
+                    for (const auto& c : cross_[u].value)
+                        if (c.j >= lo && c.j < hi) {
+                            f[c.j] -= c.f;
+                            if constexpr (rotating) tq[c.j] += c.tau;
+                        }
+                moved_[id].value = advance ? integrator::advance_part(store_, dt, hook, true, lo, hi) : real(0);
+                busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
+            });
+            return real(0);
+        });
+        decltype(magnitude_bits(real(0))) worst = 0;
+        double most = 0, sum = 0;
+        const bool measuring = busy_sum_.size() == used;
+        for (std::size_t u = 0; u < used; ++u) {
+            const auto b = magnitude_bits(moved_[u].value);
+            worst = b > worst ? b : worst;
+            most = std::max(most, busy_[u].value);
+            sum += busy_[u].value;
+            if (measuring) busy_sum_[u] += busy_[u].value;
+        }
+        phase_.contact_busy_max += most;
+        phase_.contact_busy_mean += sum / double(used);
+        collect_wall_sums(used);
+        return from_magnitude_bits<real>(worst);
+    }
+
     /// Every wall's candidates among the particles [lo, hi).
     void wall_pass(std::size_t lo, std::size_t hi, double t, batch_type& b, std::pair<Eigen::Vector3d, Eigen::Vector3d>* sums) {
         for (std::size_t w = 0; w < walls_.size(); ++w) {
@@ -2875,11 +3049,16 @@ private:
 
     /// The pair rows, with the cores as the dry law's spheres of suspension pairs where the
     /// films are layers (film_contact::layer); a scene without suspensions compiles one kind.
-    void rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
+    /// `surface_first`: the rows from the range's surface on first (active_entries::surface),
+    /// then surface_done(), then the others (fused_pass); else in order, and surface_done() at
+    /// the end.
+    template <class Done = void (*)()>
+    void rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross,
+              bool surface_first = false, Done&& surface_done = [] {}) {
         if constexpr (suspensions)
-            if (core_contacts_) return pair_rows<true, false>(i0, i1, own, b, cross);
-        if (store_.size() >= prefetch_min_particles) return pair_rows<false, true>(i0, i1, own, b, cross);
-        pair_rows<false, false>(i0, i1, own, b, cross);
+            if (core_contacts_) return pair_rows<true, false>(i0, i1, own, b, cross, surface_first, surface_done);
+        if (store_.size() >= prefetch_min_particles) return pair_rows<false, true>(i0, i1, own, b, cross, surface_first, surface_done);
+        pair_rows<false, false>(i0, i1, own, b, cross, surface_first, surface_done);
     }
     /// True where i and j are both suspension particles (their dry law sees the cores).
     bool suspension_pair_of(const std::uint8_t* st, std::size_t i, std::size_t j) const noexcept {
@@ -2897,8 +3076,9 @@ private:
     /// partner lines made the contact phase 8 % faster, the history and the position ahead a
     /// further 23 %; settle10k, whose columns fit in cache: 4-7 % slower, hence
     /// prefetch_min_particles).
-    template <bool Cores, bool Prefetch>
-    void pair_rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross) {
+    template <bool Cores, bool Prefetch, class Done>
+    void pair_rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross,
+                   bool surface_first, Done& surface_done) {
         const auto* x = store_.template data<field::position>();
         const auto* r = store_.template data<field::radius>();
         [[maybe_unused]] const real* core = nullptr;
@@ -2932,10 +3112,14 @@ private:
         // ghost_prefetch_ahead entries before they are needed (a loop-invariant test: false on
         // one thread and for the last thread's rows, which have no such partners)
         const bool ghosts = cross != nullptr && own < store_.size();
-        for (std::size_t q = 0; q < m; ++q) {
+        // two parts, [qs, m) then [0, qs): with surface_first the surface's rows come first
+        const std::size_t qs = surface_first ? act.surface : 0;
+        for (int part = 0; part < 2; ++part) {
+        const std::size_t qa = part == 0 ? qs : 0, qb = part == 0 ? m : qs;
+        for (std::size_t q = qa; q < qb; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
-            if (ghosts && q + ghost_prefetch_ahead < m) {
+            if (ghosts && q + ghost_prefetch_ahead < qb) {
                 const std::uint32_t ja = partner[ak[q + ghost_prefetch_ahead]];
                 if (ja >= own) {
                     WETDEM_PREFETCH(x + ja, 0);
@@ -2946,7 +3130,7 @@ private:
             if constexpr (Prefetch) {
                 // the position of the partner prefetch_ahead entries on, and this entry's history
                 // (both its lines: it is read by complete_lanes and written by flush)
-                if (q + prefetch_ahead < m) WETDEM_PREFETCH(x + partner[ak[q + prefetch_ahead]], 0);
+                if (q + prefetch_ahead < qb) WETDEM_PREFETCH(x + partner[ak[q + prefetch_ahead]], 0);
                 if constexpr (has_history) {
                     WETDEM_PREFETCH(state + std::size_t(k) * sizeof(state_type), 1);
                     WETDEM_PREFETCH(state + std::size_t(k) * sizeof(state_type) + (sizeof(state_type) - 1), 1);
@@ -2986,6 +3170,9 @@ private:
         b.n = n;
         complete_lanes<Cores>(b, uniform);
         flush(b, uniform, own, cross);
+        n = 0;
+        if (part == 0) surface_done();
+        }
     }
 
     /// The per-particle data, history and coefficients of every lane of the batch (Cores: the
@@ -3242,7 +3429,7 @@ private:
     std::vector<double> shares_{1.0};   ///< the threads' shares of the rows' work (update_thread_shares)
     std::vector<double> busy_sum_;      ///< each thread's contact-pass working seconds since the last build
     std::vector<std::uint64_t> row_cost_;  ///< prefix of the rows' work estimate (weigh_rows); empty: by entries
-    using clock = std::chrono::steady_clock;
+    std::vector<thread_slot<std::uint64_t>> range_costs_;  ///< weigh_rows: each thread's part's sum
     phase_times phase_{};
     rebuild_count rebuild_causes_{};
     double mesh_seconds_ = 0;
@@ -3268,6 +3455,11 @@ private:
     std::vector<std::unique_ptr<batch_type>> batches_;
     std::vector<thread_slot<active_entries>> active_;  ///< per thread (active_for)
     std::vector<thread_slot<std::vector<cross_share>>> cross_;
+    // fused_pass: each thread's flag (the pass whose surface rows it has done), its advance's result
+    std::unique_ptr<thread_slot<std::atomic<std::uint64_t>>[]> surface_ready_;
+    std::size_t surface_ready_count_ = 0;
+    std::uint64_t fused_passes_ = 0;
+    std::vector<thread_slot<real>> moved_;
     search_type search_{};
     Eigen::Vector3d gravity_{Eigen::Vector3d::Zero()};
     std::optional<double> dt_;

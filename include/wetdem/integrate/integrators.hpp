@@ -7,9 +7,14 @@
 //   finish(store, dt): what follows the force evaluation,
 //   deferrable_finish: whether finish() is a half kick that the next advance may absorb
 //     (advance(store, dt, hook, true) then kicks by the full dt): a run of n steps makes one
-//     pass over the particles less per step and synchronises the velocities at its end.
+//     pass over the particles less per step and synchronises the velocities at its end,
+//   advance_part(store, dt, hook, finish_deferred, i0, i1) (optional): advance on the particles
+//     [i0, i1) only, on the calling thread, with the same arithmetic; returns the largest value
+//     of the hook there (a threaded scene advances each thread's range inside its contact
+//     pass: scene::fused_pass).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 
 #include "../config.hpp"
@@ -51,28 +56,63 @@ WETDEM_ALWAYS_INLINE void kick_drift_range(std::size_t i0, std::size_t i1, T hk,
     }
 }
 
+/// The columns kick_drift_range reads and writes (the angular ones null without rotation).
+template <class T>
+struct kick_drift_columns {
+    vec3<T>* x;
+    vec3<T>* v;
+    const vec3<T>* f;
+    const T* im;
+    vec3<T>* w = nullptr;
+    const vec3<T>* t = nullptr;
+    const T* ii = nullptr;
+    template <class Store>
+    static kick_drift_columns of(Store& s) {
+        kick_drift_columns c{s.template data<field::position>(), s.template data<field::velocity>(),
+                             s.template data<field::force>(), s.template data<field::inv_mass>()};
+        if constexpr (Store::template has<field::angular_velocity>) {
+            c.w = s.template data<field::angular_velocity>();
+            c.t = s.template data<field::torque>();
+            c.ii = s.template data<field::inv_inertia>();
+        }
+        return c;
+    }
+};
+
+/// One block of kick_drift: the kick and drift of [i0, i1), then the hook's largest value there.
+template <bool Rotating, class T, class Hook>
+WETDEM_ALWAYS_INLINE T kick_drift_block(const kick_drift_columns<T>& c, T hk, T hd, const Hook& hook, std::size_t i0,
+                                        std::size_t i1) noexcept {
+    kick_drift_range<T, Rotating>(i0, i1, hk, hd, c.x, c.v, c.f, c.im, c.w, c.t, c.ii);
+    return max_over<T>(i0, i1, hook);
+}
+
 /// kick by hk, then drift by hd, then the hook, for every particle; in blocks of 128 that
 /// each make one pass of the kick and drift, then one of the hook (both vectorise, and the
 /// block is still in cache for the second). The hook is copied (parallel_max_blocks).
 template <class Store, class T, class Hook>
 T kick_drift(Store& s, T hk, T hd, Hook&& hook) {
-    auto* x = s.template data<field::position>();
-    auto* v = s.template data<field::velocity>();
-    const auto* f = s.template data<field::force>();
-    const auto* im = s.template data<field::inv_mass>();
     constexpr bool rotating = Store::template has<field::angular_velocity>;
-    vec3<T>* w = nullptr;
-    const vec3<T>* t = nullptr;
-    const T* ii = nullptr;
-    if constexpr (rotating) {
-        w = s.template data<field::angular_velocity>();
-        t = s.template data<field::torque>();
-        ii = s.template data<field::inv_inertia>();
-    }
+    const auto c = kick_drift_columns<T>::of(s);
     return parallel_max_blocks<T>(s.size(), 128, [=](std::size_t i0, std::size_t i1) {
-        kick_drift_range<T, rotating>(i0, i1, hk, hd, x, v, f, im, w, t, ii);
-        return max_over<T>(i0, i1, hook);
+        return kick_drift_block<rotating>(c, hk, hd, hook, i0, i1);
     });
+}
+
+/// kick_drift on [i0, i1) only, on the calling thread, in kick_drift's blocks (multiples of
+/// 128: a block from an odd index makes the vector loads straddle cache lines).
+template <class Store, class T, class Hook>
+T kick_drift_part(Store& s, T hk, T hd, const Hook& hook, std::size_t i0, std::size_t i1) {
+    constexpr bool rotating = Store::template has<field::angular_velocity>;
+    const auto c = kick_drift_columns<T>::of(s);
+    decltype(magnitude_bits(T(0))) worst = 0;
+    for (std::size_t b = i0; b < i1;) {
+        const std::size_t e = std::min(i1, (b / 128 + 1) * 128);
+        const auto m = magnitude_bits(kick_drift_block<rotating>(c, hk, hd, hook, b, e));
+        worst = m > worst ? m : worst;
+        b = e;
+    }
+    return from_magnitude_bits<T>(worst);
 }
 
 template <class Store, class T>
@@ -109,6 +149,10 @@ struct velocity_verlet {
     static T advance(Store& s, T dt, Hook&& hook, bool finish_deferred = false) {
         return detail::kick_drift(s, finish_deferred ? dt : T(0.5) * dt, dt, hook);
     }
+    template <class Store, class T, class Hook>
+    static T advance_part(Store& s, T dt, const Hook& hook, bool finish_deferred, std::size_t i0, std::size_t i1) {
+        return detail::kick_drift_part(s, finish_deferred ? dt : T(0.5) * dt, dt, hook, i0, i1);
+    }
     template <class Store, class T>
     static void finish(Store& s, T dt) {
         detail::kick(s, T(0.5) * dt);
@@ -129,6 +173,10 @@ struct symplectic_euler {
     template <class Store, class T, class Hook>
     static T advance(Store& s, T dt, Hook&& hook, bool = false) {
         return detail::kick_drift(s, dt, dt, hook);
+    }
+    template <class Store, class T, class Hook>
+    static T advance_part(Store& s, T dt, const Hook& hook, bool, std::size_t i0, std::size_t i1) {
+        return detail::kick_drift_part(s, dt, dt, hook, i0, i1);
     }
     template <class Store, class T>
     static void finish(Store&, T) {}
