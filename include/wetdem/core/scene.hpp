@@ -1419,14 +1419,12 @@ private:
     void weigh_rows() {
         const std::size_t n = store_.size();
         update_thread_shares();
-        row_cost_.clear();
-        if (!use_threads(n)) return;
-        row_cost_.resize(n + 1);
+        // without threads, or without an estimate at the build: split by entries (first_row_of)
+        if (!use_threads(n) || row_work_.size() != n) return row_cost_.clear();
+        row_cost_.resize(n + 1);  // every element is written below (no zeroing on one thread)
         row_cost_[0] = 0;
-        const std::uint32_t* row = pairs_.topo.row.data();
-        const float* gap = pairs_.gap.data();
         std::uint64_t* cost = row_cost_.data();
-        const std::uint64_t own = particle_cost();
+        const std::uint64_t* work = row_work_.data();
         const std::size_t nt = std::size_t(max_threads());
         if (range_costs_.size() < nt) range_costs_.resize(nt);
         // each thread its part's rows and wall candidates and their running sum, then (after a
@@ -1434,11 +1432,7 @@ private:
         // the parts' sums (a serial sum read all of them: 54 us of a settle10k build)
         parallel_region([&](std::size_t t, std::size_t k) {
             const std::size_t lo = part_begin(n, t, k), hi = part_begin(n, t + 1, k);
-            for (std::size_t i = lo; i < hi; ++i) {
-                std::uint64_t c = own + (row[i + 1] - row[i]) * entry_cost;
-                for (auto e = row[i]; e < row[i + 1] && gap[e] <= 0.0f; ++e) c += touching_cost;  // rows are gap-ordered
-                cost[i + 1] = c;
-            }
+            std::copy(work + lo, work + hi, cost + lo + 1);
             add_candidate_costs(row_cost_, lo, hi);
             for (std::size_t i = lo + 1; i < hi; ++i) cost[i + 1] += cost[i];
             range_costs_[t].value = hi > lo ? cost[hi] : 0;
@@ -1515,21 +1509,31 @@ private:
     }
 
     /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them in an
-    /// order of its own; ties keep it) and records the gaps in pairs_.gap.
+    /// order of its own; ties keep it) and records the gaps in pairs_.gap. On threads it also
+    /// gives each row its work estimate in row_work_ (weigh_rows): its entries, those touching
+    /// now, the particle (counted here branch-free; a loop to the first open entry of each
+    /// gap-ordered row mispredicted once a row: 45 us of a settle10k build on each thread).
     void order_rows_by_gap(pair_topology& t) {
         const auto& x = col<field::position>();
         const auto& r = col<field::radius>();
         gap_scratch_.resize(t.size());
         float* gap = gap_scratch_.data();
         [[maybe_unused]] std::uint8_t* img = t.image.data();
+        const bool weigh = use_threads(store_.size());
+        row_work_.resize(weigh ? t.rows() : 0);
+        std::uint64_t* work = row_work_.data();
+        const std::uint64_t own = particle_cost();
         parallel_for(t.rows(), [&](std::size_t i) {  // rows are independent
             const auto b = t.row[i], e = t.row[i + 1];
+            std::uint64_t touching = 0;
             for (auto k = b; k < e; ++k) {
                 const auto j = t.partner[k];
                 vec3<real> d = x[i] - x[j];
                 if constexpr (periodic) d -= image_shift_[img[k]];
                 gap[k] = float(double(d.norm()) - double(r[i] + r[j]));
+                touching += std::uint64_t(gap[k] <= 0.0f);
             }
+            if (weigh) work[i] = own + (e - b) * entry_cost + touching * touching_cost;
             for (auto u = b + 1; u < e; ++u)
                 for (auto w = u; w > b && gap[w - 1] > gap[w]; --w) {
                     std::swap(gap[w - 1], gap[w]);
@@ -3430,6 +3434,7 @@ private:
     std::vector<double> busy_sum_;      ///< each thread's contact-pass working seconds since the last build
     std::vector<std::uint64_t> row_cost_;  ///< prefix of the rows' work estimate (weigh_rows); empty: by entries
     std::vector<thread_slot<std::uint64_t>> range_costs_;  ///< weigh_rows: each thread's part's sum
+    std::vector<std::uint64_t> row_work_;  ///< each row's work estimate at the build (order_rows_by_gap)
     phase_times phase_{};
     rebuild_count rebuild_causes_{};
     double mesh_seconds_ = 0;

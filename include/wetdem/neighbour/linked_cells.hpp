@@ -130,18 +130,18 @@ struct linked_cells : rebuilt_every_step {
             mine.part.clear();
             rows(s, extra, lo, hi, out.row.data(), mine.part, mine.buf);
             team_barrier();
-            if (t == 0) {
-                // row[] holds per-block offsets: shift each block by the entries before it
-                std::uint32_t base = 0;
-                for (std::size_t u = 0; u < k; ++u) {
-                    const std::size_t b0 = part_begin(n, u, k), b1 = part_begin(n, u + 1, k);
-                    for (std::size_t i = b0 + 1; i <= b1; ++i) out.row[i] += base;
-                    base += std::uint32_t(parts_[u].value.part.size());
-                }
-                out.partner.resize(base);
+            // row[] holds per-block offsets: each thread shifts its block by the entries before
+            // it (one thread shifting them all read every line the others had written)
+            std::uint32_t base = 0, total = 0;
+            for (std::size_t u = 0; u < k; ++u) {
+                const auto size = std::uint32_t(parts_[u].value.part.size());
+                if (u < t) base += size;
+                total += size;
             }
+            for (std::size_t i = lo + 1; i <= hi; ++i) out.row[i] += base;
+            if (t == 0) out.partner.resize(total);
             team_barrier();
-            std::copy(mine.part.begin(), mine.part.end(), out.partner.begin() + out.row[lo]);
+            std::copy(mine.part.begin(), mine.part.end(), out.partner.begin() + base);
         });
     }
 
