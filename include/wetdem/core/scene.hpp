@@ -2886,16 +2886,8 @@ private:
             mesh_pass(t, *batches_[0]);
             return;
         }
-        const std::size_t nt = std::size_t(max_threads());
-        while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
-        cross_.resize(nt);
-        const std::size_t stride = wall_sum_stride();
-        wall_sums_.assign(nt * stride, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-        auto* f = store_.template data<field::force>();
-        [[maybe_unused]] vec3<real>* tq = nullptr;
-        if constexpr (rotating) tq = store_.template data<field::torque>();
+        const std::size_t stride = prepare_threaded_pass();
         std::size_t used = 1;
-        if (busy_.size() < nt) busy_.resize(nt);
         parallel_region([&](std::size_t id, std::size_t k) {
             if (id == 0) used = k;
             const auto start = clock::now();
@@ -2908,23 +2900,10 @@ private:
             const auto arrived = clock::now();
             team_barrier();
             const auto resumed = clock::now();
-            for (std::size_t u = 0; u < k; ++u)
-                for (const auto& c : cross_[u].value)
-                    if (c.j >= lo && c.j < hi) {
-                        f[c.j] -= c.f;
-                        if constexpr (rotating) tq[c.j] += c.tau;
-                    }
+            apply_cross_shares(k, lo, hi);
             busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
         });
-        double most = 0, sum = 0;
-        const bool measuring = busy_sum_.size() == used;
-        for (std::size_t u = 0; u < used; ++u) {
-            most = std::max(most, busy_[u].value);
-            sum += busy_[u].value;
-            if (measuring) busy_sum_[u] += busy_[u].value;
-        }
-        phase_.contact_busy_max += most;
-        phase_.contact_busy_mean += sum / double(used);
+        account_busy(used);
         if constexpr (periodic) collect_virial(false);
         collect_wall_sums(used);
         mesh_pass(t, *batches_[0]);
@@ -2944,19 +2923,12 @@ private:
         const std::size_t n = store_.size();
         const std::size_t nt = std::size_t(max_threads());
         if (active_.size() < nt) active_.resize(nt);
-        while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
-        cross_.resize(nt);
-        if (busy_.size() < nt) busy_.resize(nt);
+        const std::size_t stride = prepare_threaded_pass();
         if (moved_.size() < nt) moved_.resize(nt);
         if (surface_ready_count_ < nt) {
             surface_ready_ = std::make_unique<thread_slot<std::atomic<std::uint64_t>>[]>(nt);
             surface_ready_count_ = nt;
         }
-        const std::size_t stride = wall_sum_stride();
-        wall_sums_.assign(nt * stride, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
-        auto* f = store_.template data<field::force>();
-        [[maybe_unused]] vec3<real>* tq = nullptr;
-        if constexpr (rotating) tq = store_.template data<field::torque>();
         const real dt = real(*dt_);
         const std::uint64_t pass = ++fused_passes_;
         auto* ready = surface_ready_.get();
@@ -2977,31 +2949,59 @@ private:
                         if ((++spins & 0xffffu) == 0) std::this_thread::yield();  // more threads than cores
                     }
                 const auto resumed = clock::now();
-                for (std::size_t u = 0; u < id; ++u)
-                    for (const auto& c : cross_[u].value)
-                        if (c.j >= lo && c.j < hi) {
-                            f[c.j] -= c.f;
-                            if constexpr (rotating) tq[c.j] += c.tau;
-                        }
+                apply_cross_shares(id, lo, hi);  // (the threads above have no shares for this range)
                 moved_[id].value = advance ? integrator::advance_part(store_, dt, hook, true, lo, hi) : real(0);
                 busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
             });
             return real(0);
         });
         decltype(magnitude_bits(real(0))) worst = 0;
-        double most = 0, sum = 0;
-        const bool measuring = busy_sum_.size() == used;
         for (std::size_t u = 0; u < used; ++u) {
             const auto b = magnitude_bits(moved_[u].value);
             worst = b > worst ? b : worst;
+        }
+        account_busy(used);
+        collect_wall_sums(used);
+        return from_magnitude_bits<real>(worst);
+    }
+
+    /// The per-thread buffers of a threaded contact pass (batches, shares, working times) for
+    /// max_threads() threads, the wall sums zeroed; returns the wall sums' stride.
+    std::size_t prepare_threaded_pass() {
+        const std::size_t nt = std::size_t(max_threads());
+        while (batches_.size() < nt) batches_.emplace_back(std::make_unique<batch_type>());
+        cross_.resize(nt);
+        if (busy_.size() < nt) busy_.resize(nt);
+        const std::size_t stride = wall_sum_stride();
+        wall_sums_.assign(nt * stride, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+        return stride;
+    }
+
+    /// The shares that threads [0, from) set aside for the particles [lo, hi), in thread order.
+    void apply_cross_shares(std::size_t from, std::size_t lo, std::size_t hi) {
+        auto* f = store_.template data<field::force>();
+        [[maybe_unused]] vec3<real>* tq = nullptr;
+        if constexpr (rotating) tq = store_.template data<field::torque>();
+        for (std::size_t u = 0; u < from; ++u)
+            for (const auto& c : cross_[u].value)
+                if (c.j >= lo && c.j < hi) {
+                    f[c.j] -= c.f;
+                    if constexpr (rotating) tq[c.j] += c.tau;
+                }
+    }
+
+    /// A threaded pass's working times (busy_ of its `used` threads) into the phase times and,
+    /// under thread_balance::measured, the sums since the last build.
+    void account_busy(std::size_t used) {
+        double most = 0, sum = 0;
+        const bool measuring = busy_sum_.size() == used;
+        for (std::size_t u = 0; u < used; ++u) {
             most = std::max(most, busy_[u].value);
             sum += busy_[u].value;
             if (measuring) busy_sum_[u] += busy_[u].value;
         }
         phase_.contact_busy_max += most;
         phase_.contact_busy_mean += sum / double(used);
-        collect_wall_sums(used);
-        return from_magnitude_bits<real>(worst);
     }
 
     /// Every wall's candidates among the particles [lo, hi).
