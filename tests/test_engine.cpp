@@ -364,18 +364,9 @@ TEST_CASE("threads: run() in fused passes follows step() by step to round-off, o
         fill_threads_scene(a);
         fill_threads_scene(b);
         run_on_threads(a, threads, steps);
-        {
-            struct restore {
-                std::size_t keep = parallel_min_particles;
-                ~restore() {
-                    parallel_min_particles = keep;
-                    set_threads(1);
-                }
-            } r;
-            set_threads(threads);
-            parallel_min_particles = 0;
+        on_threads(threads, [&] {
             for (std::size_t k = 0; k < steps; ++k) b.step();
-        }
+        });
         const auto xa = in_id_order<field::position>(a), xb = in_id_order<field::position>(b);
         const auto va = in_id_order<field::velocity>(a), vb = in_id_order<field::velocity>(b);
         double dx = 0, dv = 0, vmax = 0;

@@ -12,8 +12,9 @@
 #include <wetdem/config.hpp>
 #include <wetdem/core/fields.hpp>
 
-template <class Scene>
-void run_on_threads(Scene& s, int threads, std::size_t steps) {
+/// f() on `threads` threads, with even a small scene threaded; one thread again afterwards.
+template <class F>
+void on_threads(int threads, F&& f) {
     struct restore {
         std::size_t keep = wetdem::parallel_min_particles;
         ~restore() {
@@ -23,7 +24,12 @@ void run_on_threads(Scene& s, int threads, std::size_t steps) {
     } r;
     wetdem::set_threads(threads);
     wetdem::parallel_min_particles = 0;  // thread even this small scene
-    s.run(steps);
+    f();
+}
+
+template <class Scene>
+void run_on_threads(Scene& s, int threads, std::size_t steps) {
+    on_threads(threads, [&] { s.run(steps); });
 }
 
 /// A column's values in the order of the particles' ids. The order of a scene's particles

@@ -115,16 +115,24 @@ WETDEM_ALWAYS_INLINE T max_over(std::size_t i0, std::size_t i1, G&& g) noexcept 
     return from_magnitude_bits<T>(most);
 }
 
-/// max over the blocks [b0, b1) (block b is [b * block, min(n, (b + 1) * block))) of g(i0, i1):
-/// the one loop of parallel_max_blocks' serial and threaded paths, g a local copy of its f.
-template <class T, class F>
-T max_blocks(std::size_t n, std::size_t block, std::size_t b0, std::size_t b1, F g) {
+/// max of g(a, b) over [i0, i1) cut at the multiples of `block` (the first and last pieces
+/// may be shorter): the one loop of parallel_max_blocks' serial and threaded paths and of a
+/// thread's part of a pass (integrate::detail::kick_drift_part).
+template <class T, class G>
+T max_over_blocks(std::size_t i0, std::size_t i1, std::size_t block, G&& g) {
     decltype(magnitude_bits(T(0))) worst = 0;
-    for (std::size_t b = b0; b < b1; ++b) {
-        const auto v = magnitude_bits(g(b * block, std::min(n, (b + 1) * block)));
+    for (std::size_t a = i0, b = std::min(i1, (i0 / block + 1) * block); a < i1; a = b, b = std::min(i1, b + block)) {
+        const auto v = magnitude_bits(g(a, b));
         worst = v > worst ? v : worst;
     }
     return from_magnitude_bits<T>(worst);
+}
+
+/// max over the blocks [b0, b1) (block b is [b * block, min(n, (b + 1) * block))) of g(i0, i1),
+/// g a local copy of parallel_max_blocks' f.
+template <class T, class F>
+T max_blocks(std::size_t n, std::size_t block, std::size_t b0, std::size_t b1, F g) {
+    return max_over_blocks<T>(std::min(n, b0 * block), std::min(n, b1 * block), block, g);
 }
 
 /// max over the blocks [i0, i1) of [0, n) (each at most `block` long, in order) of

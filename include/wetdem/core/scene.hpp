@@ -17,7 +17,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "../config.hpp"
@@ -1433,7 +1432,7 @@ private:
         parallel_region([&](std::size_t t, std::size_t k) {
             const std::size_t lo = part_begin(n, t, k), hi = part_begin(n, t + 1, k);
             std::copy(work + lo, work + hi, cost + lo + 1);
-            add_candidate_costs(row_cost_, lo, hi);
+            add_candidate_costs(row_cost_, [](std::uint32_t p) { return std::size_t(p); }, lo, hi);
             for (std::size_t i = lo + 1; i < hi; ++i) cost[i + 1] += cost[i];
             range_costs_[t].value = hi > lo ? cost[hi] : 0;
             team_barrier();
@@ -1449,23 +1448,16 @@ private:
     /// Each particle, where the pass also advances it (fused_pass: about 3 ns a particle against
     /// 1.6 ns a unit of the rows on settle10k).
     std::uint64_t particle_cost() const { return fusable() ? 2 : 0; }
-    /// cost[at(p) + 1] += candidate_cost for every plane and cylinder candidate p.
+    /// cost[at(p) + 1] += candidate_cost for every plane and cylinder candidate p in [lo, hi)
+    /// (the lists are in index order).
     template <class At>
-    void add_candidate_costs(std::vector<std::uint64_t>& cost, At at) const {
-        auto add = [&](const auto& walls) {
-            for (const auto& w : walls)
-                for (const auto p : w.list.particle) cost[at(p) + 1] += candidate_cost;
-        };
-        add(planes_);
-        add(cylinders_);
-    }
-    /// The same for the candidates p in [lo, hi) only (the lists are in index order).
-    void add_candidate_costs(std::vector<std::uint64_t>& cost, std::size_t lo, std::size_t hi) const {
+    void add_candidate_costs(std::vector<std::uint64_t>& cost, At at, std::size_t lo = 0,
+                             std::size_t hi = std::numeric_limits<std::size_t>::max()) const {
         auto add = [&](const auto& walls) {
             for (const auto& w : walls) {
                 const auto& p = w.list.particle;
                 for (auto q = std::lower_bound(p.begin(), p.end(), std::uint32_t(lo)); q != p.end() && *q < hi; ++q)
-                    cost[*q + 1] += candidate_cost;
+                    cost[at(*q) + 1] += candidate_cost;
             }
         };
         add(planes_);
@@ -2944,10 +2936,7 @@ private:
                 wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * stride);
                 const auto arrived = clock::now();
                 for (std::size_t u = 0; u < id; ++u)
-                    for (std::uint32_t spins = 0; ready[u].value.load(std::memory_order_acquire) < pass;) {
-                        WETDEM_SPIN_PAUSE();
-                        if ((++spins & 0xffffu) == 0) std::this_thread::yield();  // more threads than cores
-                    }
+                    for (std::uint32_t spins = 0; ready[u].value.load(std::memory_order_acquire) < pass;) spin_pause(spins);
                 const auto resumed = clock::now();
                 apply_cross_shares(id, lo, hi);  // (the threads above have no shares for this range)
                 moved_[id].value = advance ? integrator::advance_part(store_, dt, hook, true, lo, hi) : real(0);

@@ -34,6 +34,13 @@
 
 namespace wetdem {
 
+/// One turn of a spin wait: a pause, and every 65 536 turns the core yielded (a waiter on a
+/// core that also runs the thread it waits for: more threads than cores).
+inline void spin_pause(std::uint32_t& spins) noexcept {
+    WETDEM_SPIN_PAUSE();
+    if ((++spins & 0xffffu) == 0) std::this_thread::yield();
+}
+
 class thread_team;
 namespace detail {
 /// The team whose pass this thread runs (null outside one).
@@ -82,7 +89,7 @@ public:
         }
         leave();
         // the workers' finishing writes happen-before this acquire
-        for (std::uint32_t spins = 0; finished_.v.load(std::memory_order_acquire) != size_ - 1;) pause(spins);
+        for (std::uint32_t spins = 0; finished_.v.load(std::memory_order_acquire) != size_ - 1;) spin_pause(spins);
         if (error_) {
             auto e = error_;
             error_ = nullptr;
@@ -101,7 +108,7 @@ public:
             generation_.v.store(g + 1, std::memory_order_release);
             return;
         }
-        for (std::uint32_t spins = 0; generation_.v.load(std::memory_order_acquire) == g;) pause(spins);
+        for (std::uint32_t spins = 0; generation_.v.load(std::memory_order_acquire) == g;) spin_pause(spins);
     }
 
 private:
@@ -109,10 +116,6 @@ private:
         std::atomic<std::uint32_t> v{0};
     };
 
-    static void pause(std::uint32_t& spins) noexcept {
-        WETDEM_SPIN_PAUSE();
-        if ((++spins & 0xffffu) == 0) std::this_thread::yield();  // oversubscribed: let the others run
-    }
     void enter(unsigned id) noexcept {
         detail::team_id = int(id);
         detail::team_size = int(size_);

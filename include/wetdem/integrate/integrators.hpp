@@ -105,14 +105,9 @@ template <class Store, class T, class Hook>
 T kick_drift_part(Store& s, T hk, T hd, const Hook& hook, std::size_t i0, std::size_t i1) {
     constexpr bool rotating = Store::template has<field::angular_velocity>;
     const auto c = kick_drift_columns<T>::of(s);
-    decltype(magnitude_bits(T(0))) worst = 0;
-    for (std::size_t b = i0; b < i1;) {
-        const std::size_t e = std::min(i1, (b / 128 + 1) * 128);
-        const auto m = magnitude_bits(kick_drift_block<rotating>(c, hk, hd, hook, b, e));
-        worst = m > worst ? m : worst;
-        b = e;
-    }
-    return from_magnitude_bits<T>(worst);
+    return max_over_blocks<T>(i0, i1, 128, [&](std::size_t a, std::size_t b) {
+        return kick_drift_block<rotating>(c, hk, hd, hook, a, b);
+    });
 }
 
 template <class Store, class T>
