@@ -3,7 +3,9 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -444,6 +446,46 @@ TEST_CASE("spatial sort: a contact whose particles change order keeps its fricti
     MESSAGE("B travelled " << travel << " m; largest difference sorted vs unsorted " << worst << " m");
     CHECK(travel > r);  // B left A
     CHECK(worst < 1e-9);
+}
+
+TEST_CASE("spatial sort: the particles follow the Z-order curve of their cells, on 1, 2 and 3 threads") {
+    // The first list build sorts the particles along the Z-order (Morton) curve of cells
+    // 2 r_max + skin wide from the lowest corner, ties by index; on threads each sorts a bucket
+    // of the curve (scene::curve_order, a radix sort by code). Here the order is computed
+    // independently: each cell coordinate's bits interleaved one at a time, x lowest, and
+    // std::sort. 600 spheres in a 20 mm box: ten cells a side, codes of 12 bits (two radix
+    // passes).
+    auto morton = [](const std::array<std::uint64_t, 3>& c) {
+        std::uint64_t code = 0;
+        for (int bit = 0; bit < 21; ++bit)
+            for (int d = 0; d < 3; ++d) code |= ((c[std::size_t(d)] >> bit) & 1u) << (3 * bit + d);
+        return code;
+    };
+    for (int threads : {1, 2, 3}) {
+        threads_scene s;
+        fill_threads_scene(s);
+        const auto x0 = s.particles().column<field::position>();
+        const auto r0 = s.particles().column<field::radius>();
+        const auto id0 = s.particles().column<field::id>();
+        on_threads(threads, [&] { s.prepare(); });
+        const double h = 2 * *std::max_element(r0.begin(), r0.end()) + s.neighbour_search().skin();  // a dry law: no range
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300);
+        for (const auto& p : x0) lo = lo.cwiseMin(p.eigen());
+        std::vector<std::pair<std::uint64_t, std::size_t>> key;
+        for (std::size_t i = 0; i < x0.size(); ++i) {
+            std::array<std::uint64_t, 3> c{};
+            for (int d = 0; d < 3; ++d) c[std::size_t(d)] = std::uint64_t((x0[i][d] - lo[d]) / h);
+            key.push_back({morton(c), i});
+        }
+        std::sort(key.begin(), key.end());
+        const auto& id = s.particles().column<field::id>();
+        REQUIRE(id.size() == key.size());
+        std::size_t same = 0;
+        for (std::size_t q = 0; q < id.size(); ++q) same += id[q] == id0[key[q].second];
+        MESSAGE(threads << " threads: " << same << " of " << id.size() << " particles in the curve's place; codes of "
+                        << std::bit_width(key.back().first) << " bits");
+        CHECK(same == id.size());
+    }
 }
 
 TEST_CASE("bad input: each rejected value is named with its accepted range") {

@@ -8,12 +8,43 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "parallel.hpp"
 
 namespace wetdem {
+
+/// The allocator of the contact histories: resize() leaves the new entries unconstructed. A
+/// history is read only while its contact is closed, and the pass value-initialises it on the
+/// step the contact closes (close_entry, zero_state); so a list build sizes its buffers without
+/// a serial zeroing pass (after each spatial sort two thirds of settle10k's list was zeroed so:
+/// 16 ms of a two-thread run). The histories are aggregates of numbers (implicit-lifetime
+/// types): the allocated storage holds them.
+template <class T>
+struct history_allocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = history_allocator<U>;
+    };
+    history_allocator() noexcept = default;
+    template <class U>
+    history_allocator(const history_allocator<U>&) noexcept {}
+    template <class U>
+    void construct(U*) noexcept {
+        static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>,
+                      "a contact history must be a plain aggregate of numbers");
+    }
+    template <class U, class A0, class... A>
+    void construct(U* p, A0&& a0, A&&... a) {
+        ::new (static_cast<void*>(p)) U(std::forward<A0>(a0), std::forward<A>(a)...);
+    }
+};
+/// The contact histories' storage (history_allocator).
+template <class T>
+using history_vector = std::vector<T, history_allocator<T>>;
 
 /// Topology only: what a neighbour search produces.
 struct pair_topology {
@@ -49,7 +80,7 @@ class pair_list {
 public:
     pair_topology topo;
     std::vector<std::uint8_t> closed;   ///< aligned with topo.partner
-    std::vector<State> state;           ///< aligned with topo.partner when Stored
+    history_vector<State> state;        ///< aligned with topo.partner when Stored (an open entry's is undefined)
     std::vector<std::uint8_t> bridged;  ///< aligned with topo.partner when Bridged
     std::vector<bridge_liquid> bridge_volume;  ///< aligned with topo.partner when Bridged
     /// Surface gap of each pair at the last build; the scene orders each row by it, so that a
@@ -211,7 +242,7 @@ public:
 
 private:
     std::vector<std::uint8_t> next_closed_;
-    std::vector<State> next_state_;
+    history_vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
     std::vector<bridge_liquid> next_volume_;
 };
@@ -222,7 +253,7 @@ template <class State, bool Stored, bool Bridged = false>
 struct wall_list {
     std::vector<std::uint32_t> particle;
     std::vector<std::uint8_t> closed;
-    std::vector<State> state;
+    history_vector<State> state;  ///< an open entry's is undefined (history_allocator)
     std::vector<std::uint8_t> bridged;  ///< a liquid bridge to the wall (when Bridged)
     std::vector<double> bridge_volume;  ///< the liquid that bridge holds (m^3, when Bridged)
 
@@ -282,7 +313,7 @@ struct wall_list {
         }
         std::sort(kept.begin(), kept.end());
         std::vector<std::uint32_t> p(kept.size());
-        std::vector<State> s(Stored ? kept.size() : 0);
+        history_vector<State> s(Stored ? kept.size() : 0);
         std::vector<std::uint8_t> c(kept.size()), br(Bridged ? kept.size() : 0);
         std::vector<double> bv(Bridged ? kept.size() : 0);
         for (std::size_t q = 0; q < kept.size(); ++q) {
@@ -305,7 +336,7 @@ struct wall_list {
 
 private:
     std::vector<std::uint8_t> next_closed_;
-    std::vector<State> next_state_;
+    history_vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
     std::vector<double> next_volume_;
 };

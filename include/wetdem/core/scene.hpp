@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -1613,20 +1614,36 @@ private:
         adopt(cylinders_);
     }
 
+    /// A particle's curve code and index (curve_order)
+    using sort_key = std::pair<std::uint64_t, std::uint32_t>;
+
     /// Reorders the particles along a Z-order curve of cells about one diameter wide, so that
     /// neighbours in space are neighbours in memory; histories follow (pair_list::remap).
     void sort_spatially() {
         const std::size_t n = store_.size();
         if (n < 2) return;
-        const auto& x = col<field::position>();
-        const auto& r = col<field::radius>();
-        Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
-        double rmax = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            lo = lo.cwiseMin(x[i].template cast<double>().eigen());
-            rmax = std::max(rmax, double(r[i]));
-        }
-        const double inv_h = 1.0 / (2 * rmax + search_.skin() + law::interaction_range);
+        std::vector<std::uint32_t> order(n), where(n);
+        curve_order(order, where);
+        order_for_threads(order, where);
+        store_.gather(order);
+        pairs_.remap(where, n);
+        for (auto& w : planes_) w.list.remap(where);
+        for (auto& w : cylinders_) w.list.remap(where);
+    }
+
+    /// The Z-order of the particles: order[q] is the particle at place q, where[i] the place of
+    /// particle i. Keys (curve code, index) are unique, so the order is the one a serial sort
+    /// gives. On k threads each computes its part's keys and sends them to k buckets of about
+    /// n / k keys (split at a sample's quantiles); thread u then sorts bucket u into its place. (The serial keys and sort read
+    /// every line the other thread's advance had written: 0.4 ms of each two-thread sort.)
+    void curve_order(std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& where) {
+        const std::size_t n = store_.size();
+        const auto* x = store_.template data<field::position>();
+        const auto* r = store_.template data<field::radius>();
+        const std::size_t nt = use_threads(n) ? std::size_t(max_threads()) : 1;
+        if (sort_slots_.size() < nt) sort_slots_.resize(nt);
+        sorted_keys_.resize(n);
+        auto* out = sorted_keys_.data();
         auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
             v &= 0x1fffff;
             v = (v | v << 32) & 0x1f00000000ffffULL;
@@ -1636,23 +1653,89 @@ private:
             v = (v | v << 2) & 0x1249249249249249ULL;
             return v;
         };
-        std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            std::uint64_t c[3];
-            for (int d = 0; d < 3; ++d) c[d] = std::uint64_t(std::max(0.0, (double(x[i][d]) - lo[d]) * inv_h));
-            key[i] = {spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2, std::uint32_t(i)};
+        auto pass = [&](std::size_t t, std::size_t k) {
+            const std::size_t lo = part_begin(n, t, k), hi = part_begin(n, t + 1, k);
+            auto& mine = sort_slots_[t].value;
+            mine.lo.setConstant(std::numeric_limits<double>::max());
+            mine.rmax = 0;
+            for (std::size_t i = lo; i < hi; ++i) {
+                mine.lo = mine.lo.cwiseMin(x[i].template cast<double>().eigen());
+                mine.rmax = std::max(mine.rmax, double(r[i]));
+            }
+            team_barrier();
+            Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
+            double rmax = 0;
+            for (std::size_t u = 0; u < k; ++u) {
+                low = low.cwiseMin(sort_slots_[u].value.lo);
+                rmax = std::max(rmax, sort_slots_[u].value.rmax);
+            }
+            const double inv_h = 1.0 / (2 * rmax + search_.skin() + law::interaction_range);
+            auto& keys = mine.keys;
+            keys.resize(hi - lo);
+            mine.bits = 0;
+            for (std::size_t i = lo; i < hi; ++i) {
+                std::uint64_t c[3];
+                for (int d = 0; d < 3; ++d) c[d] = std::uint64_t(std::max(0.0, (double(x[i][d]) - low[d]) * inv_h));
+                keys[i - lo] = {spread(c[0]) | spread(c[1]) << 1 | spread(c[2]) << 2, std::uint32_t(i)};
+                mine.bits |= keys[i - lo].first;
+            }
+            mine.sample.clear();
+            for (std::size_t i = (lo + sort_sample - 1) / sort_sample * sort_sample; i < hi; i += sort_sample)
+                mine.sample.push_back(keys[i - lo]);
+            team_barrier();
+            // bucket u: keys in [first[u], first[u + 1]), split at the quantiles of a sample
+            // (every sort_sample-th particle's key: the same on any split); each thread sends
+            // its keys to the buckets, then sorts its own
+            std::vector<sort_key> sample, first(k + 1, sort_key{0, 0});
+            std::uint64_t bits = 0;  // every bit a code sets
+            for (std::size_t u = 0; u < k; ++u) {
+                sample.insert(sample.end(), sort_slots_[u].value.sample.begin(), sort_slots_[u].value.sample.end());
+                bits |= sort_slots_[u].value.bits;
+            }
+            std::sort(sample.begin(), sample.end());
+            for (std::size_t u = 1; u < k; ++u) first[u] = sample[u * sample.size() / k];
+            first[k] = {std::numeric_limits<std::uint64_t>::max(), 0};
+            mine.to.resize(k);
+            for (auto& v : mine.to) v.clear();
+            for (const auto& e : keys)
+                mine.to[std::size_t(std::upper_bound(first.begin() + 1, first.end(), e) - first.begin()) - 1].push_back(e);
+            team_barrier();
+            std::size_t at = 0;
+            for (std::size_t u = 0; u < k; ++u)
+                for (std::size_t v = 0; v < t; ++v) at += sort_slots_[u].value.to[v].size();
+            const std::size_t q0 = at;
+            // in ascending index (the threads' parts are), so a stable sort by code is the
+            // sort by key
+            for (std::size_t u = 0; u < k; ++u)
+                for (const auto& e : sort_slots_[u].value.to[t]) out[at++] = e;
+            radix_sort_codes(out + q0, at - q0, unsigned(std::bit_width(bits)), mine.scratch);
+            for (std::size_t q = q0; q < at; ++q) {
+                order[q] = out[q].second;
+                where[out[q].second] = std::uint32_t(q);
+            }
+        };
+        if (nt == 1) pass(0, 1);
+        else parallel_region(pass);
+    }
+
+    /// Sorts a[0, m) by code, stably: least significant digit first, 11 bits a pass over the
+    /// `bits` the codes use (two passes on settle100k; std::sort took 300 us of each sort on
+    /// settle10k, ten times this).
+    static void radix_sort_codes(sort_key* a, std::size_t m, unsigned bits, std::vector<sort_key>& scratch) {
+        constexpr unsigned digit = 11;
+        constexpr std::uint64_t mask = (std::uint64_t(1) << digit) - 1;
+        scratch.resize(m);
+        sort_key *src = a, *dst = scratch.data();
+        std::array<std::uint32_t, std::size_t(1) << digit> count;
+        for (unsigned shift = 0; shift < bits; shift += digit) {
+            count.fill(0);
+            for (std::size_t i = 0; i < m; ++i) ++count[(src[i].first >> shift) & mask];
+            std::uint32_t sum = 0;
+            for (auto& c : count) sum += std::exchange(c, sum);
+            for (std::size_t i = 0; i < m; ++i) dst[count[(src[i].first >> shift) & mask]++] = src[i];
+            std::swap(src, dst);
         }
-        std::sort(key.begin(), key.end());
-        std::vector<std::uint32_t> order(n), where(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            order[i] = key[i].second;
-            where[key[i].second] = std::uint32_t(i);
-        }
-        order_for_threads(order, where);
-        store_.gather(order);
-        pairs_.remap(where, n);
-        for (auto& w : planes_) w.list.remap(where);
-        for (auto& w : cylinders_) w.list.remap(where);
+        if (src != a) std::copy(src, src + m, a);
     }
 
     /// On k > 1 threads, within each thread's expected range of the new order, the particles
@@ -1670,9 +1753,15 @@ private:
         // as first_row_of splits it
         std::vector<std::uint64_t> cost(n + 1, particle_cost());
         cost[0] = 0;
+        // the entries in the new indices (lower first), for the passes below
+        auto& pairs = oft_pairs_;
+        pairs.resize(partner.size());
         for (std::size_t i = 0; i < n; ++i)
-            for (auto e = row[i]; e < row[i + 1]; ++e)
-                cost[std::min(where[i], where[partner[e]]) + 1] += entry_cost + (gap[e] <= 0 ? touching_cost : 0);
+            for (auto e = row[i]; e < row[i + 1]; ++e) {
+                const auto a = where[i], b = where[partner[e]];
+                pairs[e] = {std::min(a, b), std::max(a, b)};
+                cost[std::min(a, b) + 1] += entry_cost + (gap[e] <= 0 ? touching_cost : 0);
+            }
         add_candidate_costs(cost, [&](std::uint32_t p) { return std::size_t(where[p]); });
         for (std::size_t i = 0; i < n; ++i) cost[i + 1] += cost[i];
         std::vector<std::uint32_t> part(n);
@@ -1683,25 +1772,33 @@ private:
         }
         constexpr std::uint8_t layers = thread_layers;
         std::vector<std::uint8_t> d_lo(n, 0), d_hi(n, 0);  // graph distance to a lower / higher range
-        for (std::size_t i = 0; i < n; ++i)
-            for (auto e = row[i]; e < row[i + 1]; ++e) {
-                auto a = where[i], b = where[partner[e]];
+        // on the threads, over the entries: every write in a layer's pass sets a distance still
+        // 0 to the same value, so the distances do not depend on the split (relaxed atomic
+        // bytes, as two threads may set one)
+        auto set = [](std::uint8_t& v, std::uint8_t to) { std::atomic_ref<std::uint8_t>(v).store(to, std::memory_order_relaxed); };
+        auto get = [](std::uint8_t& v) { return std::atomic_ref<std::uint8_t>(v).load(std::memory_order_relaxed); };
+        parallel_region([&](std::size_t t, std::size_t kk) {
+            const std::size_t m = pairs.size(), e0 = m * t / kk, e1 = m * (t + 1) / kk;
+            for (std::size_t e = e0; e < e1; ++e) {
+                const auto [a, b] = pairs[e];  // a < b: part[a] <= part[b]
                 if (part[a] == part[b]) continue;
-                if (part[a] > part[b]) std::swap(a, b);
-                d_hi[a] = 1;
-                d_lo[b] = 1;
+                set(d_hi[a], 1);
+                set(d_lo[b], 1);
             }
-        for (std::uint8_t d = 1; d < layers; ++d)
-            for (std::size_t i = 0; i < n; ++i)
-                for (auto e = row[i]; e < row[i + 1]; ++e) {
-                    const auto a = where[i], b = where[partner[e]];
+            for (std::uint8_t d = 1; d < layers; ++d) {
+                team_barrier();
+                for (std::size_t e = e0; e < e1; ++e) {
+                    const auto [a, b] = pairs[e];
                     if (part[a] != part[b]) continue;
                     for (auto* dist : {&d_lo, &d_hi}) {
                         auto& v = *dist;
-                        if (v[a] == d && v[b] == 0) v[b] = d + 1;
-                        else if (v[b] == d && v[a] == 0) v[a] = d + 1;
+                        const auto va = get(v[a]), vb = get(v[b]);
+                        if (va == d && vb == 0) set(v[b], std::uint8_t(d + 1));
+                        else if (vb == d && va == 0) set(v[a], std::uint8_t(d + 1));
                     }
                 }
+            }
+        });
         // buckets per range: layers at the lower split (1 first), the rest, layers at the upper (1 last)
         const std::size_t per = 2 * std::size_t(layers) + 1;
         auto bucket = [&](std::size_t p) {
@@ -3416,6 +3513,19 @@ private:
     pair_topology fresh_;
     std::vector<std::uint32_t> fresh_walls_;
     std::vector<thread_slot<build_slot>> build_slots_;  ///< after_build()
+    /// curve_order(): each thread's lowest corner and largest radius, its part's keys, and
+    /// those keys by bucket
+    struct sort_slot {
+        Eigen::Vector3d lo;
+        double rmax;
+        std::vector<sort_key> keys, sample, scratch;
+        std::vector<std::vector<sort_key>> to;
+        std::uint64_t bits;  ///< every bit its part's codes set
+    };
+    static constexpr std::size_t sort_sample = 16;  ///< curve_order(): one key in 16 sets the buckets
+    std::vector<thread_slot<sort_slot>> sort_slots_;
+    std::vector<sort_key> sorted_keys_;  ///< curve_order()
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> oft_pairs_;  ///< order_for_threads()
     std::vector<float> gap_scratch_;
     std::vector<thread_slot<double>> busy_;  ///< each thread's working seconds in the last threaded contact pass
     thread_balance balance_ = thread_balance::fixed;
