@@ -17,34 +17,35 @@
 
 namespace wetdem {
 
-/// The allocator of the contact histories: resize() leaves the new entries unconstructed. A
-/// history is read only while its contact is closed, and the pass value-initialises it on the
-/// step the contact closes (close_entry, zero_state); so a list build sizes its buffers without
-/// a serial zeroing pass (after each spatial sort two thirds of settle10k's list was zeroed so:
-/// 16 ms of a two-thread run). The histories are aggregates of numbers (implicit-lifetime
-/// types): the allocated storage holds them.
+/// An allocator whose resize() leaves the new elements unconstructed, for plain aggregates of
+/// numbers (implicit-lifetime types: the allocated storage holds them) whose every element is
+/// written before it is read. The contact histories: a history is read only while its contact
+/// is closed, and the pass value-initialises it on the step the contact closes (close_entry,
+/// zero_state); so a list build sizes its buffers without a serial zeroing pass (after each
+/// spatial sort two thirds of settle10k's list was zeroed so: 16 ms of a two-thread run). The
+/// scene's scratch lists (active_entries) too.
 template <class T>
-struct history_allocator : std::allocator<T> {
+struct uninitialized_allocator : std::allocator<T> {
     template <class U>
     struct rebind {
-        using other = history_allocator<U>;
+        using other = uninitialized_allocator<U>;
     };
-    history_allocator() noexcept = default;
+    uninitialized_allocator() noexcept = default;
     template <class U>
-    history_allocator(const history_allocator<U>&) noexcept {}
+    uninitialized_allocator(const uninitialized_allocator<U>&) noexcept {}
     template <class U>
     void construct(U*) noexcept {
         static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>,
-                      "a contact history must be a plain aggregate of numbers");
+                      "uninitialized_allocator holds plain aggregates of numbers only");
     }
     template <class U, class A0, class... A>
     void construct(U* p, A0&& a0, A&&... a) {
         ::new (static_cast<void*>(p)) U(std::forward<A0>(a0), std::forward<A>(a)...);
     }
 };
-/// The contact histories' storage (history_allocator).
+/// A vector whose resize() leaves the new elements unconstructed (uninitialized_allocator).
 template <class T>
-using history_vector = std::vector<T, history_allocator<T>>;
+using uninitialized_vector = std::vector<T, uninitialized_allocator<T>>;
 
 /// Topology only: what a neighbour search produces.
 struct pair_topology {
@@ -80,7 +81,7 @@ class pair_list {
 public:
     pair_topology topo;
     std::vector<std::uint8_t> closed;   ///< aligned with topo.partner
-    history_vector<State> state;        ///< aligned with topo.partner when Stored (an open entry's is undefined)
+    uninitialized_vector<State> state;        ///< aligned with topo.partner when Stored (an open entry's is undefined: uninitialized_allocator)
     std::vector<std::uint8_t> bridged;  ///< aligned with topo.partner when Bridged
     std::vector<bridge_liquid> bridge_volume;  ///< aligned with topo.partner when Bridged
     /// Surface gap of each pair at the last build; the scene orders each row by it, so that a
@@ -242,7 +243,7 @@ public:
 
 private:
     std::vector<std::uint8_t> next_closed_;
-    history_vector<State> next_state_;
+    uninitialized_vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
     std::vector<bridge_liquid> next_volume_;
 };
@@ -253,7 +254,7 @@ template <class State, bool Stored, bool Bridged = false>
 struct wall_list {
     std::vector<std::uint32_t> particle;
     std::vector<std::uint8_t> closed;
-    history_vector<State> state;  ///< an open entry's is undefined (history_allocator)
+    uninitialized_vector<State> state;  ///< an open entry's is undefined (uninitialized_allocator)
     std::vector<std::uint8_t> bridged;  ///< a liquid bridge to the wall (when Bridged)
     std::vector<double> bridge_volume;  ///< the liquid that bridge holds (m^3, when Bridged)
 
@@ -313,7 +314,7 @@ struct wall_list {
         }
         std::sort(kept.begin(), kept.end());
         std::vector<std::uint32_t> p(kept.size());
-        history_vector<State> s(Stored ? kept.size() : 0);
+        uninitialized_vector<State> s(Stored ? kept.size() : 0);
         std::vector<std::uint8_t> c(kept.size()), br(Bridged ? kept.size() : 0);
         std::vector<double> bv(Bridged ? kept.size() : 0);
         for (std::size_t q = 0; q < kept.size(); ++q) {
@@ -336,7 +337,7 @@ struct wall_list {
 
 private:
     std::vector<std::uint8_t> next_closed_;
-    history_vector<State> next_state_;
+    uninitialized_vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
     std::vector<double> next_volume_;
 };

@@ -2890,7 +2890,8 @@ private:
     /// again when reach_ passes `bound` (set active_margin skins above it: a list's life sees a
     /// few of these), when the rows change and after every list build (bound < 0).
     struct active_entries {
-        std::vector<std::uint32_t> i, k;  ///< row and entry index, ascending in both
+        uninitialized_vector<std::uint32_t> i, k;  ///< row and entry index, ascending in both
+        uninitialized_vector<std::uint32_t> row_of;  ///< the row of each entry of rows [lo, hi)
         double bound = -1;
         std::size_t lo = 0, hi = 0;
         /// The first entry of the first row with an entry whose partner lies at or beyond hi
@@ -2910,6 +2911,11 @@ private:
     /// (the previous way), the requests queued behind each other and the pass waited for them
     /// (settle10k, 2 threads: that thread's rows 96 -> 88 us a pass; performance.md §3).
     static constexpr std::size_t ghost_prefetch_ahead = 128;
+    /// With the surface's rows first (fused_pass), pair_rows first treats surface_lead entries
+    /// of its other rows per surface entry, asking one surface entry's partner lines per
+    /// surface_lead of them: the other core's lines then cross while this core works on rows
+    /// that do not need them.
+    static constexpr std::size_t surface_lead = 2;
 
     active_entries& active_for(std::size_t slot, std::size_t lo, std::size_t hi) {
         active_entries& a = active_[slot].value;
@@ -2920,18 +2926,33 @@ private:
                                                      : reach_ + active_margin * search_.skin();
         const float fb = float(bound);
         const std::uint32_t* partner = pairs_.topo.partner.data();
-        a.i.clear();
-        a.k.clear();
-        a.surface = std::numeric_limits<std::size_t>::max();
-        for (std::size_t i = lo; i < hi; ++i) {
-            const std::size_t first = a.i.size();
-            for (auto k = row[i]; k < row[i + 1] && gap[k] <= fb; ++k) {
-                a.i.push_back(std::uint32_t(i));
-                a.k.push_back(k);
-                if (partner[k] >= hi && a.surface > first) a.surface = first;
-            }
+        // one flat, branch-free pass over the range's entries (every entry writes its slot, the
+        // count advances for an active one: the rows are gap-ordered, so these are each row's
+        // first entries); a loop per row that stopped at the first inactive entry mispredicted
+        // its exit once a row: 119 us of each of settle10k's four recomputes a list
+        const std::uint32_t e0 = row[lo], e1 = row[hi];
+        if (a.bound < 0 || a.lo != lo || a.hi != hi) {  // a new list or range: the entries' rows
+            a.row_of.resize(e1 - e0);
+            for (std::size_t i = lo; i < hi; ++i) std::fill(a.row_of.begin() + (row[i] - e0), a.row_of.begin() + (row[i + 1] - e0), std::uint32_t(i));
         }
-        a.surface = std::min(a.surface, a.i.size());
+        a.i.resize(e1 - e0);
+        a.k.resize(e1 - e0);
+        std::uint32_t* ai = a.i.data();
+        std::uint32_t* ak = a.k.data();
+        const std::uint32_t* of = a.row_of.data();
+        std::size_t n = 0, first_cross = std::numeric_limits<std::size_t>::max();
+        for (std::uint32_t e = e0; e < e1; ++e) {
+            ai[n] = of[e - e0];
+            ak[n] = e;
+            const bool on = gap[e] <= fb;
+            if (on & (partner[e] >= hi)) first_cross = std::min(first_cross, n);
+            n += std::size_t(on);
+        }
+        a.i.resize(n);
+        a.k.resize(n);
+        // the surface: from the first entry of the first row with an active entry beyond hi
+        a.surface = std::min(first_cross, n);
+        while (a.surface > 0 && a.surface < n && ai[a.surface - 1] == ai[a.surface]) --a.surface;
         a.bound = bound;
         a.lo = lo;
         a.hi = hi;
@@ -3202,13 +3223,25 @@ private:
         // ghost_prefetch_ahead entries before they are needed (a loop-invariant test: false on
         // one thread and for the last thread's rows, which have no such partners)
         const bool ghosts = cross != nullptr && own < store_.size();
-        // two parts, [qs, m) then [0, qs): with surface_first the surface's rows come first
-        const std::size_t qs = surface_first ? act.surface : 0;
-        for (int part = 0; part < 2; ++part) {
-        const std::size_t qa = part == 0 ? qs : 0, qb = part == 0 ? m : qs;
+        // with surface_first three parts: [0, qc) (the lead), the surface [qs, m), then
+        // [qc, qs); one part [0, m) otherwise
+        const std::size_t qs = surface_first ? act.surface : m;
+        const std::size_t qc = surface_first ? std::min(qs, surface_lead * (m - qs)) : m;
+        std::size_t lead = qs;  // the surface entry whose partner's lines the lead asks for next
+        const int parts = surface_first ? 3 : 1;
+        for (int part = 0; part < parts; ++part) {
+        const std::size_t qa = part == 0 ? 0 : part == 1 ? qs : qc, qb = part == 0 ? qc : part == 1 ? m : qs;
         for (std::size_t q = qa; q < qb; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
+            if (ghosts && part == 0 && q % surface_lead == 0 && lead < m) {
+                const std::uint32_t jl = partner[ak[lead++]];
+                if (jl >= own) {
+                    WETDEM_PREFETCH(x + jl, 0);
+                    WETDEM_PREFETCH(v + jl, 0);
+                    if constexpr (rotating) WETDEM_PREFETCH(w + jl, 0);
+                }
+            }
             if (ghosts && q + ghost_prefetch_ahead < qb) {
                 const std::uint32_t ja = partner[ak[q + ghost_prefetch_ahead]];
                 if (ja >= own) {
@@ -3261,7 +3294,7 @@ private:
         complete_lanes<Cores>(b, uniform);
         flush(b, uniform, own, cross);
         n = 0;
-        if (part == 0) surface_done();
+        if (part + 1 == std::min(parts, 2)) surface_done();
         }
     }
 
