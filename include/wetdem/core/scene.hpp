@@ -2911,11 +2911,6 @@ private:
     /// (the previous way), the requests queued behind each other and the pass waited for them
     /// (settle10k, 2 threads: that thread's rows 96 -> 88 us a pass; performance.md §3).
     static constexpr std::size_t ghost_prefetch_ahead = 128;
-    /// With the surface's rows first (fused_pass), pair_rows first treats surface_lead entries
-    /// of its other rows per surface entry, asking one surface entry's partner lines per
-    /// surface_lead of them: the other core's lines then cross while this core works on rows
-    /// that do not need them.
-    static constexpr std::size_t surface_lead = 2;
 
     active_entries& active_for(std::size_t slot, std::size_t lo, std::size_t hi) {
         active_entries& a = active_[slot].value;
@@ -3223,25 +3218,13 @@ private:
         // ghost_prefetch_ahead entries before they are needed (a loop-invariant test: false on
         // one thread and for the last thread's rows, which have no such partners)
         const bool ghosts = cross != nullptr && own < store_.size();
-        // with surface_first three parts: [0, qc) (the lead), the surface [qs, m), then
-        // [qc, qs); one part [0, m) otherwise
-        const std::size_t qs = surface_first ? act.surface : m;
-        const std::size_t qc = surface_first ? std::min(qs, surface_lead * (m - qs)) : m;
-        std::size_t lead = qs;  // the surface entry whose partner's lines the lead asks for next
-        const int parts = surface_first ? 3 : 1;
-        for (int part = 0; part < parts; ++part) {
-        const std::size_t qa = part == 0 ? 0 : part == 1 ? qs : qc, qb = part == 0 ? qc : part == 1 ? m : qs;
+        // two parts, [qs, m) then [0, qs): with surface_first the surface's rows come first
+        const std::size_t qs = surface_first ? act.surface : 0;
+        for (int part = 0; part < 2; ++part) {
+        const std::size_t qa = part == 0 ? qs : 0, qb = part == 0 ? m : qs;
         for (std::size_t q = qa; q < qb; ++q) {
             const std::uint32_t i = ai[q], k = ak[q];
             const std::uint32_t j = partner[k];
-            if (ghosts && part == 0 && q % surface_lead == 0 && lead < m) {
-                const std::uint32_t jl = partner[ak[lead++]];
-                if (jl >= own) {
-                    WETDEM_PREFETCH(x + jl, 0);
-                    WETDEM_PREFETCH(v + jl, 0);
-                    if constexpr (rotating) WETDEM_PREFETCH(w + jl, 0);
-                }
-            }
             if (ghosts && q + ghost_prefetch_ahead < qb) {
                 const std::uint32_t ja = partner[ak[q + ghost_prefetch_ahead]];
                 if (ja >= own) {
@@ -3294,7 +3277,7 @@ private:
         complete_lanes<Cores>(b, uniform);
         flush(b, uniform, own, cross);
         n = 0;
-        if (part + 1 == std::min(parts, 2)) surface_done();
+        if (part == 0) surface_done();
         }
     }
 
