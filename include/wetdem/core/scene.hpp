@@ -3153,6 +3153,17 @@ private:
         return fresh;
     }
 
+    /// close_entry for a wall candidate: the byte is written only when it changes (a wall
+    /// contact opens or closes seldom, so the branch is predictable). A wall's list holds every
+    /// thread's candidates side by side: written every step, the line at each split went back
+    /// and forth between the cores (settle10k, two threads, 200 ns hand-off: thread 1's walls
+    /// 8.8-9.1 -> 8.4-8.6 us a step).
+    static unsigned close_wall_entry(std::uint8_t& closed, bool touching) noexcept {
+        const unsigned t = unsigned(touching), was = closed;
+        if (t != was) closed = std::uint8_t(t);
+        return t & (1u ^ was);
+    }
+
     /// The pair rows, with the cores as the dry law's spheres of suspension pairs where the
     /// films are layers (film_contact::layer); a scene without suspensions compiles one kind.
     /// `surface_first`: the rows from the range's surface on first (active_entries::surface),
@@ -3397,7 +3408,7 @@ private:
             b.i[n] = i;
             b.k[n] = std::uint32_t(qq);
             b.d2[n] = dist;
-            b.fresh[n] = real(int(close_entry(closed[qq], touching)));
+            b.fresh[n] = real(int(close_wall_entry(closed[qq], touching)));
             n += int(touching);
             if (n == batch_type::size) {
                 flush(n);
