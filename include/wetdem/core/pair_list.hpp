@@ -81,7 +81,8 @@ class pair_list {
 public:
     pair_topology topo;
     std::vector<std::uint8_t> closed;   ///< aligned with topo.partner
-    uninitialized_vector<State> state;        ///< aligned with topo.partner when Stored (an open entry's is undefined: uninitialized_allocator)
+    /// aligned with topo.partner when Stored; an open entry's is undefined (uninitialized_allocator)
+    uninitialized_vector<State> state;
     std::vector<std::uint8_t> bridged;  ///< aligned with topo.partner when Bridged
     std::vector<bridge_liquid> bridge_volume;  ///< aligned with topo.partner when Bridged
     /// Surface gap of each pair at the last build; the scene orders each row by it, so that a

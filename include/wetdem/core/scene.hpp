@@ -1634,8 +1634,8 @@ private:
     /// The Z-order of the particles: order[q] is the particle at place q, where[i] the place of
     /// particle i. Keys (curve code, index) are unique, so the order is the one a serial sort
     /// gives. On k threads each computes its part's keys and sends them to k buckets of about
-    /// n / k keys (split at a sample's quantiles); thread u then sorts bucket u into its place. (The serial keys and sort read
-    /// every line the other thread's advance had written: 0.4 ms of each two-thread sort.)
+    /// n / k keys (split at a sample's quantiles); thread u then sorts bucket u into its place.
+    /// (The serial keys and sort read every line the other thread's advance had written.)
     void curve_order(std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& where) {
         const std::size_t n = store_.size();
         const auto* x = store_.template data<field::position>();
@@ -1719,8 +1719,8 @@ private:
     }
 
     /// Sorts a[0, m) by code, stably: least significant digit first, 11 bits a pass over the
-    /// `bits` the codes use (two passes on settle100k; std::sort took 300 us of each sort on
-    /// settle10k, ten times this).
+    /// `bits` the codes use (two passes on settle10k, where std::sort took 300 us of a
+    /// one-thread sort and this takes about 100).
     static void radix_sort_codes(sort_key* a, std::size_t m, unsigned bits, std::vector<sort_key>& scratch) {
         constexpr unsigned digit = 11;
         constexpr std::uint64_t mask = (std::uint64_t(1) << digit) - 1;
