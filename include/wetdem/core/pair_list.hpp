@@ -195,7 +195,7 @@ public:
         auto& c = next_closed_;
         auto& br = next_bridged_;
         auto& bv = next_volume_;
-        s.assign(Stored ? count[new_n] : 0, State{});
+        s.resize(Stored ? count[new_n] : 0);  // every slot is written below
         c.assign(count[new_n], 1);
         br.assign(Bridged ? count[new_n] : 0, 0);
         bv.assign(Bridged ? count[new_n] : 0, bridge_liquid{});

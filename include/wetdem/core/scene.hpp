@@ -1760,7 +1760,7 @@ private:
             for (auto e = row[i]; e < row[i + 1]; ++e) {
                 const auto a = where[i], b = where[partner[e]];
                 pairs[e] = {std::min(a, b), std::max(a, b)};
-                cost[std::min(a, b) + 1] += entry_cost + (gap[e] <= 0 ? touching_cost : 0);
+                cost[pairs[e].first + 1] += entry_cost + (gap[e] <= 0 ? touching_cost : 0);
             }
         add_candidate_costs(cost, [&](std::uint32_t p) { return std::size_t(where[p]); });
         for (std::size_t i = 0; i < n; ++i) cost[i + 1] += cost[i];
@@ -3144,21 +3144,14 @@ private:
     }
 
     /// Sets a list entry's closed byte to `touching` and returns 1 if the contact has just closed
-    /// (touching now, open at the last evaluation), else 0. In integer arithmetic: written as
-    /// `touching && !closed` it compiled to two branches on `closed`, as unpredictable as the
-    /// touching test (pair_rows, wall_rows).
+    /// (touching now, open at the last evaluation), else 0 (pair_rows, wall_rows). In integer
+    /// arithmetic: written as `touching && !closed` it compiled to two branches on `closed`, as
+    /// unpredictable as the touching test. The byte is written only when it changes, a branch
+    /// that is predictable (a contact opens or closes seldom): a list holds the threads' entries
+    /// side by side, and the line at each split, written every step, went back and forth
+    /// between the cores (settle10k, two threads, 200 ns hand-off: thread 1's walls 8.8-9.1 ->
+    /// 8.4-8.6 us a step).
     static unsigned close_entry(std::uint8_t& closed, bool touching) noexcept {
-        const unsigned t = unsigned(touching), fresh = t & (1u ^ unsigned(closed));
-        closed = std::uint8_t(t);
-        return fresh;
-    }
-
-    /// close_entry for a wall candidate: the byte is written only when it changes (a wall
-    /// contact opens or closes seldom, so the branch is predictable). A wall's list holds every
-    /// thread's candidates side by side: written every step, the line at each split went back
-    /// and forth between the cores (settle10k, two threads, 200 ns hand-off: thread 1's walls
-    /// 8.8-9.1 -> 8.4-8.6 us a step).
-    static unsigned close_wall_entry(std::uint8_t& closed, bool touching) noexcept {
         const unsigned t = unsigned(touching), was = closed;
         if (t != was) closed = std::uint8_t(t);
         return t & (1u ^ was);
@@ -3408,7 +3401,7 @@ private:
             b.i[n] = i;
             b.k[n] = std::uint32_t(qq);
             b.d2[n] = dist;
-            b.fresh[n] = real(int(close_wall_entry(closed[qq], touching)));
+            b.fresh[n] = real(int(close_entry(closed[qq], touching)));
             n += int(touching);
             if (n == batch_type::size) {
                 flush(n);
