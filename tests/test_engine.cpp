@@ -354,8 +354,9 @@ TEST_CASE("threads: a measured balance moves the split, not the result") {
 }
 
 TEST_CASE("threads: run() in fused passes follows step() by step to round-off, on 2 and 3 threads") {
-    // run() on threads computes the contacts and the next step's advance in one region per
-    // step (scene::fused_pass: the surface rows first, flags instead of a barrier); step()
+    // run() on threads computes the contacts and the next step's advance in fused passes, one
+    // region for the steps between two list builds (scene::fused_steps: the surface rows
+    // first, flags instead of barriers); step()
     // makes the advance, the list check and the contact pass one after the other (the
     // unfused path, its own implementation). The same physics: the same positions to
     // round-off, the same list builds. Three threads make a range that waits on two others.

@@ -42,27 +42,50 @@ namespace detail {
 /// The particle loops' split (set_loop_shares): empty, or for k threads k + 1 increasing bounds
 /// from 0 to 1.
 inline std::vector<double> loop_bounds;
+/// Exact first indices for loops over loop_split_n items (set_loop_split): empty, or k + 1.
+inline std::vector<std::size_t> loop_split;
+inline std::size_t loop_split_n = 0;
 }  // namespace detail
 
 /// The particle loops whose result does not depend on their split (part_begin) give thread t
-/// the fraction shares[t] of the particles. A scene under thread_balance::measured publishes
-/// its threads' measured shares here at each list build; shares for another thread count than
-/// the team's are ignored. Call only between passes.
+/// the fraction shares[t] of the particles. Shares for another thread count than the team's
+/// are ignored. Call only between passes.
 inline void set_loop_shares(const std::vector<double>& shares) {
     auto& b = detail::loop_bounds;
     b.assign(shares.size() + 1, 0.0);
     for (std::size_t t = 0; t < shares.size(); ++t) b[t + 1] = b[t] + shares[t];
     for (auto& x : b) x /= b.back();
+    detail::loop_split.clear();
+}
+/// The same with exact bounds for loops over n items: thread t takes [first[t], first[t + 1])
+/// (first[0] = 0, first[k] = n, increasing), loops over another count the same fractions. A
+/// scene publishes the ranges its threaded contact pass owns at each list build, so that the
+/// build's particle loops and the pass give each particle's lines to the same core (settle10k,
+/// two threads: the first pass after a build took 330 against 180 us, the build's loops having
+/// split at n / 2 and the pass at 4 500-4 800).
+inline void set_loop_split(std::size_t n, const std::vector<std::size_t>& first) {
+    std::vector<double> shares;
+    for (std::size_t t = 0; t + 1 < first.size(); ++t) shares.push_back(double(first[t + 1] - first[t]));
+    if (n == 0 || shares.empty()) return;
+    set_loop_shares(shares);
+    detail::loop_split = first;
+    detail::loop_split_n = n;
 }
 /// Back to equal parts (n t / k).
-inline void clear_loop_shares() noexcept { detail::loop_bounds.clear(); }
+inline void clear_loop_shares() noexcept {
+    detail::loop_bounds.clear();
+    detail::loop_split.clear();
+}
 
 /// First index of thread t's part of [0, n) on k threads: n t / k, or n times the shares of
-/// the threads below t where set_loop_shares gave shares for k threads. Only for loops whose
-/// result is the same for any split (each index written once, a maximum).
+/// the threads below t where set_loop_shares gave shares for k threads (the exact bounds of
+/// set_loop_split for its n). Only for loops whose result is the same for any split (each
+/// index written once, a maximum).
 inline std::size_t part_begin(std::size_t n, std::size_t t, std::size_t k) noexcept {
     if (t == 0) return 0;
     if (t >= k) return n;
+    const auto& f = detail::loop_split;
+    if (f.size() == k + 1 && detail::loop_split_n == n) return f[t];
     const auto& b = detail::loop_bounds;
     if (b.size() != k + 1) return n * t / k;
     return std::min(n, std::size_t(double(n) * b[t]));

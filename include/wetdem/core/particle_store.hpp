@@ -3,6 +3,7 @@
 // cache line holds a neighbour's whole position).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -14,6 +15,7 @@
 
 #include "column_allocator.hpp"
 #include "fields.hpp"
+#include "parallel.hpp"
 #include "type_list.hpp"
 
 namespace wetdem {
@@ -85,10 +87,19 @@ public:
     }
 
     /// Reorders every column: new[i] = old[order[i]]. order may be shorter than size() (the rest
-    /// is dropped), which is how particles are removed.
+    /// is dropped), which is how particles are removed. On the threads for a large store
+    /// (use_threads): thread t writes the places [part_begin(m, t, k), part_begin(m, t + 1, k))
+    /// of every column, the particles its passes own, so that their lines end in its core's
+    /// cache (a serial gather left them all in one core's: settle10k, two threads, a list
+    /// sort every tenth build).
     void gather(const std::vector<std::uint32_t>& order) {
+        const std::size_t m = order.size();
+        if (use_threads(m) && (std::is_trivially_copyable_v<value_type<Fields>> && ...) &&
+            ((alignof(value_type<Fields>) <= alignof(std::max_align_t)) && ...)) {
+            return gather_on_threads(order);
+        }
         (gather_one<Fields>(order), ...);
-        n_ = order.size();
+        n_ = m;
     }
 
 private:
@@ -105,6 +116,36 @@ private:
     /// scratch buffer shared by the columns and kept between calls. (A new column per field
     /// and sort cost a fresh huge page per column, its zeroing and the unmapping of the old
     /// one, whose TLB shootdown stops the other threads.)
+    template <class F>
+    static std::size_t words_of(std::size_t m) noexcept {
+        return (m * sizeof(value_type<F>) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
+    }
+    /// gather() on the threads: column q's new values go to half q % 2 of the scratch buffer and,
+    /// after a barrier, back into the column, each thread its own places. A thread writes half
+    /// q % 2 again (column q + 2) only after the next barrier, which every thread passes once
+    /// it has copied column q back; so one barrier a column.
+    void gather_on_threads(const std::vector<std::uint32_t>& order) {
+        const std::size_t m = order.size();
+        std::size_t words = 0;
+        ((words = std::max(words, words_of<Fields>(m))), ...);
+        if (scratch_.size() < 2 * words) scratch_.resize(2 * words);
+        parallel_region([&](std::size_t t, std::size_t k) {
+            const std::size_t lo = part_begin(m, t, k), hi = part_begin(m, t + 1, k);
+            std::size_t q = 0;
+            auto one = [&]<class F>(F) {
+                using V = value_type<F>;
+                V* half = reinterpret_cast<V*>(scratch_.data() + (q++ % 2) * words);
+                V* c = column<F>().data();
+                for (std::size_t i = lo; i < hi; ++i) half[i] = c[order[i]];
+                team_barrier();
+                std::copy(half + lo, half + hi, c + lo);
+            };
+            (one(Fields{}), ...);
+        });
+        (column<Fields>().resize(m), ...);  // not longer than before: no reallocation
+        n_ = m;
+    }
+
     template <class F>
     void gather_one(const std::vector<std::uint32_t>& order) {
         using V = value_type<F>;
@@ -125,7 +166,7 @@ private:
 
     std::tuple<column_vector<typename Fields::template type<T>>...> cols_;
     std::size_t n_ = 0;
-    std::vector<std::max_align_t> scratch_;  ///< gather_one's copy of a column
+    std::vector<std::max_align_t> scratch_;  ///< gather_one's copy of a column (two halves on the threads)
 };
 
 }  // namespace wetdem

@@ -523,7 +523,7 @@ public:
     /// refreshes, including the removal and insertion rebuilds of the transfer pass: those are
     /// counted in transfer), pair and analytic-wall contacts, mesh-wall contacts, liquid bridges
     /// and suspension contacts, liquid transfer. Where run() goes on threads in fused passes
-    /// (a dry scene without meshes: fused_pass), each step's advance runs inside the contact
+    /// (a dry scene without meshes: fused_steps), each step's advance runs inside the contact
     /// pass and counts as contacts; integrate then holds the first advance and the last half kick.
     struct phase_times {
         double integrate = 0, neighbours = 0, contacts = 0, meshes = 0, bridges = 0, transfer = 0;
@@ -789,6 +789,19 @@ private:
     /// bound of the gaps' closing and, where it needs one, a rebuild of the lists (moved2: the
     /// advance's largest value of its hook, with_advance_hook).
     void after_advance(real moved2, clock::time_point& tick) {
+        if (advance_clock(moved2, tick)) {
+            check_finite_state();
+            rebuild_neighbours();
+        } else if (!meshes_.empty()) {
+            refresh_mesh_lists();
+        }
+        lap(tick, phase_.neighbours);
+    }
+
+    /// The part of after_advance that runs on one thread with no pass of its own (inside
+    /// fused_steps' region too): the clock, the box's slide, the walls' motion and the bound of
+    /// the gaps' closing; returns whether the lists must be rebuilt.
+    bool advance_clock(real moved2, clock::time_point& tick) {
         time_ += *dt_;
         ++steps_;
         if constexpr (periodic) {
@@ -806,16 +819,10 @@ private:
         double streaming = 0;
         if constexpr (periodic) streaming = stream_closing_;
         reach_ = std::max(reach_, 2 * (std::sqrt(double(moved2)) + growth_) + streaming + 1e-4 * search_.skin());
-        if (needs_rebuild(moved2)) {
-            check_finite_state();
-            rebuild_neighbours();
-        } else if (!meshes_.empty()) {
-            refresh_mesh_lists();
-        }
-        lap(tick, phase_.neighbours);
+        return needs_rebuild(moved2);
     }
 
-    /// Whether run() can use fused_pass: a dry scene of planes and cylinders only (nothing else
+    /// Whether run() can use fused_steps: a dry scene of planes and cylinders only (nothing else
     /// adds forces after the contact pass), on threads, with an integrator whose closing half
     /// kick the next advance absorbs and that advances a part of the particles (advance_part).
     bool fusable() const {
@@ -830,21 +837,24 @@ private:
         }
     }
 
-    /// run() on threads (fusable()): the first advance as step() makes it, then per step one
-    /// parallel region that computes the contact forces and, but in the last step, advances
-    /// each thread's own particles at once (fused_pass). The same arithmetic as step() by step.
+    /// run() on threads (fusable()): the first advance as step() makes it, then the steps in
+    /// fused passes that compute the contact forces and, but in the last step, advance each
+    /// thread's own particles at once, one parallel region for all the steps between two list
+    /// builds (fused_steps). The same arithmetic as step() by step.
     void run_fused(std::size_t steps) {
         if (!prepared_) prepare();
         auto tick = clock::now();
         const real dt = real(*dt_);
         const bool deferred = finish_deferred_;
-        real moved2 = with_advance_hook([&](const auto& hook) { return integrator::advance(store_, dt, hook, deferred); });
+        const real moved2 = with_advance_hook([&](const auto& hook) { return integrator::advance(store_, dt, hook, deferred); });
         after_advance(moved2, tick);
-        for (std::size_t s = 0; s < steps; ++s) {
-            const bool last = s + 1 == steps;
-            moved2 = fused_pass(time_, !last);
-            lap(tick, phase_.contacts);  // the advance inside is counted here (phase_times)
-            if (!last) after_advance(moved2, tick);
+        for (std::size_t s = 0; s < steps;) {
+            s += fused_steps(s, steps, tick);
+            if (s < steps) {  // the lists must be rebuilt (fused_steps moved the clock)
+                check_finite_state();
+                rebuild_neighbours();
+                lap(tick, phase_.neighbours);
+            }
         }
         finish_deferred_ = false;
         integrator::finish(store_, dt);
@@ -1262,15 +1272,42 @@ private:
         return {best, what};
     }
 
+    /// Throws state_error naming the first particle whose position, velocity or angular
+    /// velocity is not finite. On the threads each reads its own part (part_begin, the ranges
+    /// of the contact pass): one thread reading every particle left the others' lines shared in
+    /// its cache, and their first advance after each build waited for each line's invalidation
+    /// (settle10k, two threads: thread 1's first pass after a build 340 against 186 us).
     void check_finite_state() const {
         const auto& x = col<field::position>();
         const auto& v = col<field::velocity>();
         const auto& ids = col<field::id>();
-        for (std::size_t i = 0; i < store_.size(); ++i) {
-            const bool ok = all_finite(x[i]) && all_finite(v[i]);
-            bool ok_w = true;
-            if constexpr (rotating) ok_w = all_finite(col<field::angular_velocity>()[i]);
-            if (!ok || !ok_w) {
+        const std::size_t n = store_.size();
+        auto finite = [&](std::size_t i) {
+            bool ok = all_finite(x[i]) & all_finite(v[i]);
+            if constexpr (rotating) ok &= all_finite(col<field::angular_velocity>()[i]);
+            return ok;
+        };
+        auto all_in = [&](std::size_t lo, std::size_t hi) {
+            bool ok = true;
+            for (std::size_t i = lo; i < hi; ++i) ok &= finite(i);
+            return ok;
+        };
+        bool ok = true;
+        if (use_threads(n)) {
+            const std::size_t nt = std::size_t(max_threads());
+            std::vector<thread_slot<bool>> part(nt);
+            std::size_t used = 1;
+            parallel_region([&](std::size_t t, std::size_t k) {
+                if (t == 0) used = k;
+                part[t].value = all_in(part_begin(n, t, k), part_begin(n, t + 1, k));
+            });
+            for (std::size_t t = 0; t < used; ++t) ok &= part[t].value;
+        } else {
+            ok = all_in(0, n);
+        }
+        if (ok) return;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!finite(i)) {
                 std::ostringstream s;
                 s << "non-finite state of particle id " << ids[i] << " at step " << steps_ << " (t = " << time_
                   << " s): position " << detail::fmt_vec(x[i].template cast<double>()) << ", velocity "
@@ -1420,7 +1457,10 @@ private:
         const std::size_t n = store_.size();
         update_thread_shares();
         // without threads, or without an estimate at the build: split by entries (first_row_of)
-        if (!use_threads(n) || row_work_.size() != n) return row_cost_.clear();
+        if (!use_threads(n) || row_work_.size() != n) {
+            row_cost_.clear();
+            return publish_split();
+        }
         row_cost_.resize(n + 1);  // every element is written below (no zeroing on one thread)
         row_cost_[0] = 0;
         std::uint64_t* cost = row_cost_.data();
@@ -1441,12 +1481,13 @@ private:
             for (std::size_t u = 0; u < t; ++u) below += range_costs_[u].value;
             for (std::size_t i = lo + 1; i <= hi; ++i) cost[i] += below;
         });
+        publish_split();
     }
 
     /// The work estimate of weigh_rows (and order_for_threads): each list entry, each entry
     /// touching at the build in addition, each plane or cylinder candidate.
     static constexpr std::uint64_t entry_cost = 1, touching_cost = 4, candidate_cost = 5;
-    /// Each particle, where the pass also advances it (fused_pass: about 3 ns a particle against
+    /// Each particle, where the pass also advances it (fused_steps: about 3 ns a particle against
     /// 1.6 ns a unit of the rows on settle10k).
     std::uint64_t particle_cost() const { return fusable() ? 2 : 0; }
     /// cost[at(p) + 1] += candidate_cost for every plane and cylinder candidate p in [lo, hi)
@@ -1469,8 +1510,8 @@ private:
     /// estimate of the last build): under thread_balance::measured thread t's share moves
     /// halfway to r_t / sum_u r_u, r_t = (its range's work estimate) / (its working seconds in
     /// the contact passes since that build), at least a tenth of an equal share; equal shares
-    /// otherwise, and when the thread count changed. The shares are published for the particle
-    /// loops too (set_loop_shares; cleared under fixed).
+    /// otherwise, and when the thread count changed. (weigh_rows then publishes the ranges for
+    /// the particle loops: publish_split.)
     void update_thread_shares() {
         const std::size_t n = store_.size();
         const std::size_t k = use_threads(n) ? std::size_t(std::max(1, max_threads())) : 1;
@@ -1496,9 +1537,18 @@ private:
             shares_.assign(k, 1.0 / double(k));
         }
         busy_sum_.assign(k, 0.0);
-        // the particle loops (the advance, the list build) follow the same shares
-        if (measured) set_loop_shares(shares_);
-        else clear_loop_shares();
+    }
+
+    /// The ranges the threaded passes own (first_row_of) for the particle loops too (the
+    /// advance, the next list build: set_loop_split), so that the core that works on a
+    /// particle's rows in the contact pass also writes its lines in those loops.
+    void publish_split() {
+        const std::size_t n = store_.size();
+        if (!use_threads(n)) return clear_loop_shares();
+        const std::size_t k = std::size_t(max_threads());
+        std::vector<std::size_t> first(k + 1);
+        for (std::size_t t = 0; t <= k; ++t) first[t] = first_row_of(t, k, n);
+        set_loop_split(n, first);
     }
 
     /// Sorts each row of a fresh topology by the pairs' surface gap (the search gives them in an
@@ -1765,11 +1815,14 @@ private:
         add_candidate_costs(cost, [&](std::uint32_t p) { return std::size_t(where[p]); });
         for (std::size_t i = 0; i < n; ++i) cost[i + 1] += cost[i];
         std::vector<std::uint32_t> part(n);
+        std::vector<std::size_t> first(k + 1, 0);
         for (std::size_t t = 0, lo = 0; t < k; ++t) {
             const std::size_t hi = std::max(lo, share_bound(cost, t + 1, k, n));
             for (std::size_t p = lo; p < hi; ++p) part[p] = std::uint32_t(t);
-            lo = hi;
+            first[t + 1] = lo = hi;
         }
+        // the build after the sort splits its particle loops (and the gather) at these ranges
+        set_loop_split(n, first);
         constexpr std::uint8_t layers = thread_layers;
         std::vector<std::uint8_t> d_lo(n, 0), d_hi(n, 0);  // graph distance to a lower / higher range
         // on the threads, over the entries: every write in a layer's pass sets a distance still
@@ -2860,7 +2913,7 @@ private:
     }
     /// Particles per step of the threads' splits: 8 vec3 of doubles fill 3 cache lines. A range
     /// from elsewhere made the advance's vector loads straddle lines: 4.7 against 2.7 ns a
-    /// particle on settle10k (fused_pass).
+    /// particle on settle10k (fused_steps).
     static constexpr std::size_t split_align = 8;
 
     /// d (x) f into the virial sum: d = x_i - x_j, f the force on i.
@@ -2895,7 +2948,7 @@ private:
         double bound = -1;
         std::size_t lo = 0, hi = 0;
         /// The first entry of the first row with an entry whose partner lies at or beyond hi
-        /// (another thread's): the rows from there on are the range's surface (fused_pass).
+        /// (another thread's): the rows from there on are the range's surface (fused_steps).
         std::size_t surface = 0;
     };
     static constexpr double active_margin = 0.25;
@@ -3014,17 +3067,22 @@ private:
         mesh_pass(t, *batches_[0]);
     }
 
-    /// contact_forces on threads followed, with `advance`, by the next step's advance, in one
-    /// parallel region with no barrier (run_fused). Thread t treats first the rows of its
-    /// range's surface (those with partners in higher ranges, next to its upper split after a
-    /// sort: order_for_threads), sets its flag, then its other rows and its walls; it waits for
-    /// the flags of the threads below it (their shares for its particles are complete, and they
-    /// have read its particles), applies those shares and advances its own particles. So no
-    /// thread waits for a slower one's whole pass, and the split balances the sum of contacts
-    /// and advance. The same arithmetic per particle as contact_forces then the advance; the
-    /// sums over a particle's pairs come in another order. Returns the advance's largest value
-    /// of its hook (0 without `advance`).
-    real fused_pass(double t, bool advance) {
+    /// Steps [s0, steps) of run_fused in one parallel region, up to the first step after which
+    /// the lists must be rebuilt (the rebuild's passes then run outside it) or the run's last;
+    /// returns the number of steps done. Each step is contact_forces on threads followed, but
+    /// in the run's last step, by the next step's advance, with no barrier: thread t treats
+    /// first the rows of its range's surface (those with partners in higher ranges, next to its
+    /// upper split after a sort: order_for_threads), sets its flag, then its other rows and its
+    /// walls; it waits for the flags of the threads below it (their shares for its particles
+    /// are complete, and they have read its particles), applies those shares and advances its
+    /// own particles. So no thread waits for a slower one's whole pass, and the split balances
+    /// the sum of contacts and advance. Between two steps thread 0 waits for the others' done
+    /// flags, sums their results and moves the clock and the walls (advance_clock) while they
+    /// wait for its word: one line each way. (A region per step also had each worker read the
+    /// pass's closure and its captures again, lines thread 0 had just written: a chain of
+    /// hand-offs between the cores before its first row.) The same arithmetic per particle as
+    /// contact_forces then the advance; the sums over a particle's pairs come in another order.
+    std::size_t fused_steps(std::size_t s0, std::size_t steps, clock::time_point& tick) {
         const std::size_t n = store_.size();
         const std::size_t nt = std::size_t(max_threads());
         if (active_.size() < nt) active_.resize(nt);
@@ -3032,39 +3090,70 @@ private:
         if (moved_.size() < nt) moved_.resize(nt);
         if (surface_ready_count_ < nt) {
             surface_ready_ = std::make_unique<thread_slot<std::atomic<std::uint64_t>>[]>(nt);
+            step_done_ = std::make_unique<thread_slot<std::atomic<std::uint64_t>>[]>(nt);
             surface_ready_count_ = nt;
         }
         const real dt = real(*dt_);
-        const std::uint64_t pass = ++fused_passes_;
+        const std::uint64_t first = fused_passes_ + 1;
         auto* ready = surface_ready_.get();
-        std::size_t used = 1;
+        auto* finished = step_done_.get();
+        // thread 0's word after step `pass` (in its own done slot, which it does not use):
+        // pass << 1 | stop
+        auto& word = finished[0].value;
+        std::size_t done = 0;
+        const std::size_t nw = walls_.size();
+        const std::pair<Eigen::Vector3d, Eigen::Vector3d> zero{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
         with_advance_hook([&](const auto& hook) {
             parallel_region([&](std::size_t id, std::size_t k) {
-                if (id == 0) used = k;
-                const auto start = clock::now();
                 const std::size_t lo = first_row_of(id, k, n), hi = first_row_of(id + 1, k, n);
-                cross_[id].value.clear();
-                rows(lo, hi, hi, *batches_[id], &cross_[id].value, true,
-                     [&] { ready[id].value.store(pass, std::memory_order_release); });
-                wall_pass(lo, hi, t, *batches_[id], wall_sums_.data() + id * stride);
-                const auto arrived = clock::now();
-                for (std::size_t u = 0; u < id; ++u)
-                    for (std::uint32_t spins = 0; ready[u].value.load(std::memory_order_acquire) < pass;) spin_pause(spins);
-                const auto resumed = clock::now();
-                apply_cross_shares(id, lo, hi);  // (the threads above have no shares for this range)
-                moved_[id].value = advance ? integrator::advance_part(store_, dt, hook, true, lo, hi) : real(0);
-                busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
+                auto* sums = wall_sums_.data() + id * stride;
+                for (std::size_t s = s0;; ++s) {
+                    const std::uint64_t pass = first + (s - s0);
+                    const bool advance = s + 1 < steps;
+                    const auto start = clock::now();
+                    std::fill(sums, sums + nw, zero);  // each thread its own row (its lines stay in its cache)
+                    cross_[id].value.clear();
+                    rows(lo, hi, hi, *batches_[id], &cross_[id].value, true,
+                         [&] { ready[id].value.store(pass, std::memory_order_release); });
+                    wall_pass(lo, hi, time_, *batches_[id], sums);
+                    const auto arrived = clock::now();
+                    for (std::size_t u = 0; u < id; ++u)
+                        for (std::uint32_t spins = 0; ready[u].value.load(std::memory_order_acquire) < pass;) spin_pause(spins);
+                    const auto resumed = clock::now();
+                    apply_cross_shares(id, lo, hi);  // (the threads above have no shares for this range)
+                    moved_[id].value = advance ? integrator::advance_part(store_, dt, hook, true, lo, hi) : real(0);
+                    busy_[id].value = std::chrono::duration<double>((arrived - start) + (clock::now() - resumed)).count();
+                    if (id != 0) {
+                        finished[id].value.store(pass, std::memory_order_release);
+                        std::uint64_t w;
+                        for (std::uint32_t spins = 0; ((w = word.load(std::memory_order_acquire)) >> 1) != pass;) spin_pause(spins);
+                        if (w & 1) return;
+                        continue;
+                    }
+                    for (std::size_t u = 1; u < k; ++u)
+                        for (std::uint32_t spins = 0; finished[u].value.load(std::memory_order_acquire) < pass;) spin_pause(spins);
+                    decltype(magnitude_bits(real(0))) worst = 0;
+                    for (std::size_t u = 0; u < k; ++u) {
+                        const auto b = magnitude_bits(moved_[u].value);
+                        worst = b > worst ? b : worst;
+                    }
+                    account_busy(k);
+                    collect_wall_sums(k);
+                    lap(tick, phase_.contacts);  // the advance inside is counted here (phase_times)
+                    ++done;
+                    bool stop = !advance;
+                    if (!stop) {
+                        stop = advance_clock(from_magnitude_bits<real>(worst), tick);
+                        if (!stop) lap(tick, phase_.neighbours);
+                    }
+                    word.store(pass << 1 | std::uint64_t(stop), std::memory_order_release);
+                    if (stop) return;
+                }
             });
             return real(0);
         });
-        decltype(magnitude_bits(real(0))) worst = 0;
-        for (std::size_t u = 0; u < used; ++u) {
-            const auto b = magnitude_bits(moved_[u].value);
-            worst = b > worst ? b : worst;
-        }
-        account_busy(used);
-        collect_wall_sums(used);
-        return from_magnitude_bits<real>(worst);
+        fused_passes_ = first + done - 1;
+        return done;
     }
 
     /// The per-thread buffers of a threaded contact pass (batches, shares, working times) for
@@ -3160,7 +3249,7 @@ private:
     /// The pair rows, with the cores as the dry law's spheres of suspension pairs where the
     /// films are layers (film_contact::layer); a scene without suspensions compiles one kind.
     /// `surface_first`: the rows from the range's surface on first (active_entries::surface),
-    /// then surface_done(), then the others (fused_pass); else in order, and surface_done() at
+    /// then surface_done(), then the others (fused_steps); else in order, and surface_done() at
     /// the end.
     template <class Done = void (*)()>
     void rows(std::size_t i0, std::size_t i1, std::size_t own, batch_type& b, std::vector<cross_share>* cross,
@@ -3579,8 +3668,10 @@ private:
     std::vector<std::unique_ptr<batch_type>> batches_;
     std::vector<thread_slot<active_entries>> active_;  ///< per thread (active_for)
     std::vector<thread_slot<std::vector<cross_share>>> cross_;
-    // fused_pass: each thread's flag (the pass whose surface rows it has done), its advance's result
-    std::unique_ptr<thread_slot<std::atomic<std::uint64_t>>[]> surface_ready_;
+    // fused_steps: each thread's flags (the pass whose surface rows it has done, the pass it
+    // has done; thread 0's slot of the latter holds its word to the others), each thread's
+    // advance's result
+    std::unique_ptr<thread_slot<std::atomic<std::uint64_t>>[]> surface_ready_, step_done_;
     std::size_t surface_ready_count_ = 0;
     std::uint64_t fused_passes_ = 0;
     std::vector<thread_slot<real>> moved_;

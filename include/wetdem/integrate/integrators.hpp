@@ -11,7 +11,7 @@
 //   advance_part(store, dt, hook, finish_deferred, i0, i1) (optional): advance on the particles
 //     [i0, i1) only, on the calling thread, with the same arithmetic; returns the largest value
 //     of the hook there (a threaded scene advances each thread's range inside its contact
-//     pass: scene::fused_pass).
+//     pass: scene::fused_steps).
 #pragma once
 
 #include <algorithm>
