@@ -174,6 +174,9 @@ public:
     /// open entries are dropped (the next build lists them again if they are still near).
     void remap(const std::vector<std::uint32_t>& where, std::size_t new_n) {
         const std::size_t old_n = topo.rows();
+        if constexpr (!Bridged) {
+            if (topo.image.empty() && use_threads(old_n) && use_threads(new_n)) return remap_on_threads(where, new_n);
+        }
         std::vector<std::uint32_t> count(new_n + 1, 0);
         auto keep = [&](std::size_t i, std::uint32_t k) {
             bool held = closed[k];
@@ -243,10 +246,104 @@ public:
     }
 
 private:
+    /// A closed entry on its way to its new row (remap_on_threads): the row, the partner, the
+    /// old entry, whether the partner owns the row now.
+    struct moved_entry {
+        std::uint32_t row, partner, from;
+        bool swapped;
+    };
+
+    /// remap() on the threads, for a list without images or bridges: thread t sends the
+    /// closed entries of its old rows to the thread that owns each one's new row
+    /// (part_begin(new_n, u, k)); after a barrier each thread counts its rows' entries,
+    /// places them in the order the serial remap gives (old row by old row, then each row
+    /// sorted by partner: the partners of a row are distinct, so the order is the same) and
+    /// writes their histories, so that each range's lines end on its own core (a serial
+    /// remap: 360 us of each sort on settle10k, on one thread while the other waited).
+    void remap_on_threads(const std::vector<std::uint32_t>& where, std::size_t new_n) {
+        const std::size_t old_n = topo.rows();
+        const std::size_t nt = std::size_t(max_threads());
+        if (remap_slots_.size() < nt) remap_slots_.resize(nt);
+        pair_topology t;
+        t.row.resize(new_n + 1);
+        auto& s = next_state_;
+        auto& c = next_closed_;
+        std::vector<std::size_t> first(nt + 1);
+        for (std::size_t u = 0; u <= nt; ++u) first[u] = part_begin(new_n, u, nt);
+        parallel_region([&](std::size_t id, std::size_t k) {
+            if (k != nt) first = {0, new_n};  // (a pass inside another runs on its caller alone)
+            auto& out = remap_slots_[id].value.to;
+            out.resize(k);
+            for (auto& v : out) v.clear();
+            const std::size_t i0 = part_begin(old_n, id, k), i1 = part_begin(old_n, id + 1, k);
+            for (std::size_t i = i0; i < i1; ++i)
+                for (auto e = topo.row[i]; e < topo.row[i + 1]; ++e) {
+                    if (!closed[e]) continue;
+                    const auto a = where[i], b = where[topo.partner[e]];
+                    if (a == removed_index || b == removed_index) continue;
+                    const auto row = std::min(a, b);
+                    std::size_t u = 0;  // the thread that owns the new row
+                    while (u + 1 < k && row >= first[u + 1]) ++u;
+                    out[u].push_back({row, std::max(a, b), std::uint32_t(e), b < a});
+                }
+            team_barrier();
+            // this thread's new rows [lo, hi), their entries from [base, base + mine)
+            const std::size_t lo = first[id], hi = first[id + 1];
+            std::size_t base = 0, total = 0;
+            for (std::size_t v = 0; v < k; ++v)
+                for (std::size_t u = 0; u < k; ++u) {
+                    const std::size_t m = remap_slots_[u].value.to[v].size();
+                    if (v < id) base += m;
+                    total += m;
+                }
+            // row[q + 1] for its rows q (row[lo] is the thread below's row[hi], or row[0])
+            std::uint32_t* row = t.row.data();
+            for (std::size_t q = lo; q < hi; ++q) row[q + 1] = 0;
+            for (std::size_t u = 0; u < k; ++u)
+                for (const auto& m : remap_slots_[u].value.to[id]) ++row[m.row + 1];
+            if (id == 0) row[0] = 0;
+            for (std::size_t q = lo, at = base; q < hi; ++q) row[q + 1] = std::uint32_t(at += row[q + 1]);
+            team_barrier();
+            if (id == 0) {
+                t.partner.resize(total);
+                if constexpr (Stored) s.resize(total);  // every slot is written below
+                c.assign(total, 1);
+            }
+            team_barrier();
+            auto& fill = remap_slots_[id].value.fill;
+            fill.assign(row + lo, row + hi);  // (row[lo] final since the barrier)
+            for (std::size_t u = 0; u < k; ++u)
+                for (const auto& m : remap_slots_[u].value.to[id]) {
+                    const auto slot = fill[m.row - lo]++;
+                    t.partner[slot] = m.partner;
+                    if constexpr (Stored) {
+                        s[slot] = state[m.from];
+                        if (m.swapped) s[slot].swap_sides();  // the partner owns the row now
+                    }
+                }
+            // sort each row by partner (rows are short)
+            for (std::size_t q = lo; q < hi; ++q)
+                for (auto x = row[q] + 1; x < row[q + 1]; ++x)
+                    for (auto y = x; y > row[q] && t.partner[y - 1] > t.partner[y]; --y) {
+                        std::swap(t.partner[y - 1], t.partner[y]);
+                        if constexpr (Stored) std::swap(s[y - 1], s[y]);
+                    }
+        });
+        topo = std::move(t);
+        closed.swap(c);
+        if constexpr (Stored) state.swap(s);
+    }
+
+    struct remap_slot {
+        std::vector<std::vector<moved_entry>> to;
+        std::vector<std::uint32_t> fill;
+    };
+
     std::vector<std::uint8_t> next_closed_;
     uninitialized_vector<State> next_state_;
     std::vector<std::uint8_t> next_bridged_;
     std::vector<bridge_liquid> next_volume_;
+    std::vector<thread_slot<remap_slot>> remap_slots_;
 };
 
 /// Particle-wall candidates of one wall: particles near it at the last build (ascending), with
