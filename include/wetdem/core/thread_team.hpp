@@ -21,6 +21,11 @@
 
 #include "../config.hpp"
 
+#if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
+#endif
+
 #if !defined(WETDEM_SPIN_PAUSE)
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -45,6 +50,32 @@ class thread_team;
 namespace detail {
 /// The team whose pass this thread runs (null outside one).
 inline thread_local thread_team* team_now = nullptr;
+
+/// The processor this thread runs on (-1 where unknown).
+inline int current_cpu() noexcept {
+#if defined(__linux__)
+    return sched_getcpu();
+#else
+    return -1;
+#endif
+}
+
+/// Moves this thread off processor `cpu` and gives it back the processors it was allowed
+/// (its affinity mask for a moment without `cpu`: the kernel moves it at once, and the
+/// restored mask pins nothing). Nothing where it may run on `cpu` alone.
+inline void move_off(int cpu) noexcept {
+#if defined(__linux__)
+    cpu_set_t all;
+    if (cpu < 0 || cpu >= CPU_SETSIZE || pthread_getaffinity_np(pthread_self(), sizeof all, &all) != 0) return;
+    if (CPU_COUNT(&all) < 2 || !CPU_ISSET(cpu, &all)) return;
+    cpu_set_t other = all;
+    CPU_CLR(cpu, &other);
+    if (pthread_setaffinity_np(pthread_self(), sizeof other, &other) == 0)
+        (void)pthread_setaffinity_np(pthread_self(), sizeof all, &all);
+#else
+    (void)cpu;
+#endif
+}
 }  // namespace detail
 
 /// How long a worker spins without work before it sleeps (waking it then costs the caller a
@@ -55,6 +86,7 @@ class thread_team {
 public:
     /// A team of k threads: the caller's and k - 1 workers.
     explicit thread_team(unsigned k) : size_(k < 1 ? 1 : k) {
+        caller_cpu_.v.store(std::uint32_t(detail::current_cpu()), std::memory_order_relaxed);
         workers_.reserve(size_ - 1);
         for (unsigned id = 1; id < size_; ++id) workers_.emplace_back([this, id] { work(id); });
     }
@@ -80,6 +112,7 @@ public:
         call_ = [](void* c, unsigned id, unsigned k) { (*static_cast<Fn*>(c))(id, k); };
         task_ = const_cast<void*>(static_cast<const void*>(&f));
         finished_.v.store(0, std::memory_order_relaxed);
+        caller_cpu_.v.store(std::uint32_t(detail::current_cpu()), std::memory_order_relaxed);
         wake();
         enter(0);
         try {
@@ -137,18 +170,31 @@ private:
         if (sleepers_.v.load(std::memory_order_seq_cst) > 0) epoch_.v.notify_all();
     }
 
+    /// A worker on the processor of the thread that made the team or last started a pass moves
+    /// off it: the kernel starts a new thread, and wakes a sleeping one, on its waker's
+    /// processor, and the two then spin in turn on one core, each wait lasting until a yield
+    /// (2.8 ms), while the other core idles until the load balancer moves one (settle10k on two
+    /// threads: the first 1 000 steps 0.062-0.19 s against 0.063-0.084 s with the move).
+    void leave_caller_cpu() const noexcept {
+        const int mine = detail::current_cpu();
+        if (mine >= 0 && std::uint32_t(mine) == caller_cpu_.v.load(std::memory_order_relaxed)) detail::move_off(mine);
+    }
+
     void work(unsigned id) {
         std::uint32_t seen = 0;
+        leave_caller_cpu();
         for (;;) {
             std::uint32_t e;
             auto since = std::chrono::steady_clock::now();
             for (std::uint32_t spins = 0; (e = epoch_.v.load(std::memory_order_acquire)) == seen;) {
                 WETDEM_SPIN_PAUSE();
                 if ((++spins & 0x3ffu) != 0) continue;
+                leave_caller_cpu();
                 if (std::chrono::steady_clock::now() - since < spin_before_sleep.load(std::memory_order_relaxed)) continue;
                 sleepers_.v.fetch_add(1, std::memory_order_seq_cst);
                 epoch_.v.wait(seen, std::memory_order_seq_cst);  // returns at once if the epoch moved
                 sleepers_.v.fetch_sub(1, std::memory_order_relaxed);
+                leave_caller_cpu();
                 since = std::chrono::steady_clock::now();
             }
             seen = e;
@@ -172,6 +218,7 @@ private:
     std::exception_ptr error_;
     std::atomic<bool> stop_{false};
     padded epoch_, sleepers_, finished_, arrived_, generation_;
+    padded caller_cpu_;  ///< the processor of the thread that made the team or last started a pass
 };
 
 /// The team of k threads the passes share (made again when k changes; a program that changes
