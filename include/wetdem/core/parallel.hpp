@@ -60,9 +60,10 @@ inline void set_loop_shares(const std::vector<double>& shares) {
 /// The same with exact bounds for loops over n items: thread t takes [first[t], first[t + 1])
 /// (first[0] = 0, first[k] = n, increasing), loops over another count the same fractions. A
 /// scene publishes the ranges its threaded contact pass owns at each list build, so that the
-/// build's particle loops and the pass give each particle's lines to the same core (settle10k,
-/// two threads: the first pass after a build took 330 against 180 us, the build's loops having
-/// split at n / 2 and the pass at 4 500-4 800).
+/// build's particle loops (its finite-state check, the sort's gather) touch each particle's
+/// lines on the core whose pass works on it (on settle10k the pass splits at 4 460-4 960 of
+/// 10 000 particles; a serial check before each build left thread 1's first pass after it
+/// 330-350 against 186 us).
 inline void set_loop_split(std::size_t n, const std::vector<std::size_t>& first) {
     std::vector<double> shares;
     for (std::size_t t = 0; t + 1 < first.size(); ++t) shares.push_back(double(first[t + 1] - first[t]));

@@ -112,10 +112,6 @@ private:
         else
             return value_type<F>{};  // aggregates (std::array columns): value-initialised
     }
-    /// new[i] = old[order[i]] in the column's own memory: the old values are copied to one
-    /// scratch buffer shared by the columns and kept between calls. (A new column per field
-    /// and sort cost a fresh huge page per column, its zeroing and the unmapping of the old
-    /// one, whose TLB shootdown stops the other threads.)
     template <class F>
     static std::size_t words_of(std::size_t m) noexcept {
         return (m * sizeof(value_type<F>) + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t);
@@ -146,6 +142,10 @@ private:
         n_ = m;
     }
 
+    /// new[i] = old[order[i]] in the column's own memory: the old values are copied to one
+    /// scratch buffer shared by the columns and kept between calls. (A new column per field
+    /// and sort cost a fresh huge page per column, its zeroing and the unmapping of the old
+    /// one, whose TLB shootdown stops the other threads.)
     template <class F>
     void gather_one(const std::vector<std::uint32_t>& order) {
         using V = value_type<F>;
