@@ -170,11 +170,14 @@ private:
         if (sleepers_.v.load(std::memory_order_seq_cst) > 0) epoch_.v.notify_all();
     }
 
-    /// A worker on the processor of the thread that made the team or last started a pass moves
-    /// off it: the kernel starts a new thread, and wakes a sleeping one, on its waker's
-    /// processor, and the two then spin in turn on one core, each wait lasting until a yield
-    /// (2.8 ms), while the other core idles until the load balancer moves one (settle10k on two
-    /// threads: the first 1 000 steps 0.062-0.19 s against 0.063-0.084 s with the move).
+    /// A worker on the processor of the thread that made the team, or that starts the pass it
+    /// is about to run, moves off it: the kernel starts a new thread, and wakes a sleeping one,
+    /// on its waker's processor, and the two then spin in turn on one core, each wait lasting
+    /// until a yield (2.8 ms), while the other core idles until the load balancer moves one
+    /// (settle10k on two threads: the first 1 000 steps 0.062-0.19 s against 0.063-0.084 s with
+    /// the move). The caller's processor is read when it is fresh (the caller records it just
+    /// before it starts the pass): a check in the idle spin between passes could find a stale
+    /// one and send the worker onto the caller's new processor.
     void leave_caller_cpu() const noexcept {
         const int mine = detail::current_cpu();
         if (mine >= 0 && std::uint32_t(mine) == caller_cpu_.v.load(std::memory_order_relaxed)) detail::move_off(mine);
@@ -189,16 +192,15 @@ private:
             for (std::uint32_t spins = 0; (e = epoch_.v.load(std::memory_order_acquire)) == seen;) {
                 WETDEM_SPIN_PAUSE();
                 if ((++spins & 0x3ffu) != 0) continue;
-                leave_caller_cpu();
                 if (std::chrono::steady_clock::now() - since < spin_before_sleep.load(std::memory_order_relaxed)) continue;
                 sleepers_.v.fetch_add(1, std::memory_order_seq_cst);
                 epoch_.v.wait(seen, std::memory_order_seq_cst);  // returns at once if the epoch moved
                 sleepers_.v.fetch_sub(1, std::memory_order_relaxed);
-                leave_caller_cpu();
                 since = std::chrono::steady_clock::now();
             }
             seen = e;
             if (stop_.load(std::memory_order_relaxed)) return;
+            leave_caller_cpu();  // (the epoch's acquire makes the caller's processor visible)
             enter(id);
             try {
                 call_(task_, id, size_);
